@@ -60,6 +60,14 @@ impl LiftOffRule {
         }
     }
 
+    /// Whether a grain without contact, whose centre is now at `z` and was at
+    /// `last_contact_z` at its last contact, has lifted off (the rule of the
+    /// impact run's lift-off detection).
+    pub fn has_risen(&self, last_contact_z: f64, z: f64) -> bool {
+        let from_below = self.rise > 0.0 || last_contact_z < self.threshold_z;
+        from_below && z >= self.threshold_z && z - last_contact_z >= self.rise
+    }
+
     /// Height grain `i` must reach to count: the larger of the threshold and
     /// its last-contact height plus `rise` (its current height while it is in
     /// contact).
@@ -230,12 +238,21 @@ pub fn sim_from_bed<const D: usize>(
     sim
 }
 
-/// Detect lift-offs: grains without contact whose centre has RISEN to the
-/// rule's threshold since their last contact (which was below that height),
-/// by at least the rule's rise, and that touched something since tracking
-/// began. A grain that merely grazes a protruding grain above the threshold
-/// height (a slow impactor touching a surface peak) has not risen, and is not
-/// a lift-off. Recorded grains are deactivated.
+/// Detect lift-offs: grains without contact, that touched something since
+/// tracking began, whose centre is at the rule's threshold height and has
+/// RISEN since its last contact:
+///
+/// * with a rise (`liftoff_rise > 0`): by at least `rise` above its
+///   last-contact height, wherever that contact was. A rebound off a
+///   protruding grain whose last contact lies above the threshold height
+///   counts (it used to be missed: the impactor flew off and the run ended at
+///   its time cap with the impact counted as a trap); a slow grain merely
+///   grazing a surface peak does not, as it does not rise `rise` above it.
+/// * with the seed's rule alone (`rise = 0`): through the threshold, from a
+///   last contact below it (so that grazing a peak above the threshold is not
+///   a lift-off).
+///
+/// Recorded grains are deactivated.
 fn collect_liftoffs<const D: usize>(
     sim: &mut Sim<D>,
     rule: &LiftOffRule,
@@ -247,9 +264,7 @@ fn collect_liftoffs<const D: usize>(
         if sim.mobile(i)
             && sim.contacts(i) == 0
             && sim.had_contact(i)
-            && sim.last_contact_z(i) < rule.threshold_z
-            && sim.pos(i)[zk] >= rule.threshold_z
-            && sim.pos(i)[zk] - sim.last_contact_z(i) >= rule.rise
+            && rule.has_risen(sim.last_contact_z(i), sim.pos(i)[zk])
         {
             out.push((i, sim.last_contact_vel(i), sim.time() - t0));
             sim.deactivate(i);
@@ -539,4 +554,85 @@ fn snapshot<const D: usize>(sim: &Sim<D>, tr: &mut Trace, t0: f64) {
 /// (normal spring-dashpot and the stored tangential spring, Coulomb-limited).
 pub fn contact_force_resultant<const D: usize>(sim: &Sim<D>, g: usize) -> Vect<D> {
     sim.contact_force_on(g)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A grain dropped at 5 sqrt(gD) onto a fixed grain that protrudes 2.5 D
+    /// above the surface (z = 0) bounces from a last contact 4 D up, far
+    /// above the 1 D ejection height; returns what `collect_liftoffs` saw
+    /// within 2 sqrt(D/g), and the grain's peak height \[D\].
+    fn bounce_off_a_peak(rule: impl Fn(f64) -> LiftOffRule) -> (Vec<(usize, Vect<2>, f64)>, f64) {
+        let p = Physics::default();
+        let cfg = DemConfig::default();
+        let rp = run_params(&cfg, &p).expect("default run parameters");
+        let d = p.diameter;
+        let mut sim: Sim<2> = empty_sim(&cfg, &p, &rp, [40.0 * d, 40.0 * d]);
+        let amf = p.added_mass_factor();
+        sim.add_grain(
+            Vect::<2>::new(20.0 * d, 3.0 * d),
+            0.5 * d,
+            p.grain_density,
+            amf,
+            true,
+        );
+        let g = sim.add_grain(
+            Vect::<2>::new(20.0 * d, 4.02 * d),
+            0.5 * d,
+            p.grain_density,
+            amf,
+            false,
+        );
+        sim.set_vel(g, Vect::<2>::new(0.0, -5.0 * p.speed_scale()));
+        sim.init_forces();
+        let rule = rule(d);
+        let check = ((CHECK_INTERVAL * p.time_scale() / rp.dt).round() as u64).max(1);
+        let (mut found, mut peak) = (vec![], f64::NEG_INFINITY);
+        while sim.time() < 2.0 * p.time_scale() && found.is_empty() {
+            sim.run(check).expect("stable");
+            peak = peak.max(sim.pos(g)[1] / d);
+            collect_liftoffs(&mut sim, &rule, 0.0, &mut found);
+        }
+        assert!(sim.had_contact(g), "the grain must have hit the peak");
+        (found, peak)
+    }
+
+    #[test]
+    fn a_rebound_off_a_protruding_grain_counts_with_the_rise_rule() {
+        let (found, peak) = bounce_off_a_peak(|d| LiftOffRule {
+            threshold_z: d,
+            rise: d,
+        });
+        assert_eq!(
+            found.len(),
+            1,
+            "rebound off the peak missed (peak {peak:.2} D)"
+        );
+        assert_eq!(found[0].0, 1);
+        // recorded with its velocity at the last contact: upward
+        assert!(found[0].1[1] > 0.0, "{:?}", found[0].1);
+    }
+
+    #[test]
+    fn the_seed_rule_alone_ignores_contacts_above_its_height() {
+        // rise = 0: a last contact above the threshold height is a graze
+        let (found, peak) = bounce_off_a_peak(LiftOffRule::height_only);
+        assert!(peak > 5.0, "the grain did bounce high (peak {peak:.2} D)");
+        assert!(found.is_empty(), "{found:?}");
+    }
+
+    #[test]
+    fn has_risen_needs_the_rise_above_the_last_contact() {
+        let r = LiftOffRule {
+            threshold_z: 1.0,
+            rise: 1.0,
+        };
+        assert!(r.has_risen(0.2, 1.2));
+        assert!(!r.has_risen(0.5, 1.2), "risen 0.7 < 1");
+        assert!(r.has_risen(3.0, 4.0), "last contact above the threshold");
+        assert!(!r.has_risen(3.0, 3.9));
+        assert!(!r.has_risen(-2.0, 0.9), "below the threshold height");
+    }
 }
