@@ -189,7 +189,11 @@ pub fn add_splash_uncertainty(
         return Ok(());
     }
     let path = resolve_table(&cfg.steady.table);
-    let table = splash::SplashTable::read_hdf5(&path)
+    let sc = steady::SteadyConfig {
+        table: path.display().to_string(),
+        ..cfg.steady.clone()
+    };
+    let table = steady::read_table(&sc)
         .with_context(|| format!("reading {} for the bootstrap", path.display()))?;
     let u: Vec<f64> = tr.states.iter().map(|s| s.u_star).collect();
     tr.splash_spread = Some(uncertainty::splash_spread(
@@ -227,7 +231,13 @@ pub fn transport(
         threshold_error,
         fluid_threshold,
         states,
-        splash_source: problem.steady.splash.describe(&problem.steady.table),
+        splash_source: match (problem.steady.splash, problem.steady.table_impacts) {
+            (steady::SplashSource::Table, k) if k > 0 => format!(
+                "{} (first {k} impacts per cell)",
+                problem.steady.splash.describe(&problem.steady.table)
+            ),
+            (s, _) => s.describe(&problem.steady.table),
+        },
         splash_spread: None,
         law_fits: vec![],
     };

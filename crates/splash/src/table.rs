@@ -280,6 +280,32 @@ impl SplashTable {
         self.samples.rebound.len()
     }
 
+    /// The table of the first `k` impacts of every cell (all of a cell's
+    /// impacts where it has fewer), with statistics recomputed: the table a
+    /// build with `realizations = k` writes, since realization `r` of a cell
+    /// does not depend on how many follow it (`crate::build`). For
+    /// convergence studies (`steady.table_impacts`). `k` must be >= 1.
+    pub fn first_impacts(&self, k: usize) -> Result<Self> {
+        if k == 0 {
+            return Err(SplashError::Invalid(
+                "first_impacts: keep at least 1 impact per cell".into(),
+            ));
+        }
+        let records: Vec<Vec<ImpactRecord>> = (0..self.samples.cells())
+            .map(|c| {
+                let n = self.samples.impacts_in(c).min(k);
+                (0..n)
+                    .map(|i| self.samples.impact(c, i).to_record())
+                    .collect()
+            })
+            .collect();
+        Self::from_samples(
+            self.axes.clone(),
+            Samples::from_records(&records),
+            self.provenance.clone(),
+        )
+    }
+
     /// The corners of a query, counted in the clamp counter.
     fn counted_corners(&self, speed: f64, angle_deg: f64, shields: f64) -> Corners {
         let c = self.axes.corners(speed, angle_deg, shields);

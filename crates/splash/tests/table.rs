@@ -223,3 +223,20 @@ fn bad_records_are_rejected() {
     let bad_axes = Axes::new(vec![10.0, 5.0], vec![10.0], vec![0.0]);
     assert!(SplashTable::from_records(bad_axes, &[ok.clone(), ok], provenance("x")).is_err());
 }
+
+#[test]
+fn the_first_impacts_of_a_bigger_table_are_the_smaller_table() {
+    // realization r of a cell comes from its own stream (cell, r), in the DEM
+    // build as in this synthetic one: the first k of 2k impacts per cell are
+    // the table of k impacts per cell, statistics included
+    let axes = small_axes();
+    let big = synthetic_table(&axes, 6);
+    let small = synthetic_table(&axes, 3);
+    let thinned = big.first_impacts(3).unwrap();
+    assert_eq!(thinned, small);
+    assert_eq!(thinned.n_impacts(), 3 * axes.len());
+    // keeping more than there are keeps them all; none is refused
+    assert_eq!(big.first_impacts(100).unwrap(), big);
+    let e = big.first_impacts(0).unwrap_err().to_string();
+    assert!(e.contains("at least 1"), "{e}");
+}

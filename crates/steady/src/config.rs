@@ -89,6 +89,10 @@ pub struct SteadyConfig {
     /// splash part of the uncertainty of `Q` and `u*_it` (0: not computed;
     /// each replica recomputes the threshold and the whole sweep).
     pub splash_replicas: usize,
+    /// Use only the first this many impacts of every cell of the table (0:
+    /// all): the table a build with `realizations = table_impacts` would
+    /// have written, for the convergence study of docs/splash-validation.md.
+    pub table_impacts: usize,
 }
 
 impl Default for SteadyConfig {
@@ -115,6 +119,7 @@ impl Default for SteadyConfig {
             efold_fit_min: crate::diagnostics::DEFAULT_EFOLD_FIT_RANGE.0,
             efold_fit_max: crate::diagnostics::DEFAULT_EFOLD_FIT_RANGE.1,
             splash_replicas: 0,
+            table_impacts: 0,
         }
     }
 }
@@ -183,6 +188,7 @@ impl SteadyConfig {
         validate::positive("steady.threshold_tolerance", self.threshold_tolerance)?;
         validate::axis("steady.u_stars", &self.u_stars, 0.0, 100.0)?;
         validate::count("steady.splash_replicas", self.splash_replicas, 0, 1000)?;
+        validate::count("steady.table_impacts", self.table_impacts, 0, 1_000_000)?;
         validate::open("steady.reptation_height", self.reptation_height, 0.0, 1e6)?;
         validate::positive("steady.efold_fit_min", self.efold_fit_min)?;
         if !(self.efold_fit_max > self.efold_fit_min && self.efold_fit_max.is_finite()) {

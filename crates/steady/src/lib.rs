@@ -44,4 +44,4 @@ pub use laws::TransportLaw;
 pub use output::{
     Iteration, Outcome, Stage, SteadyProfiles, SteadyState, apparent_roughness, flux_height,
 };
-pub use threshold::{Threshold, fluid_threshold, impact_threshold, load_splash, sweep};
+pub use threshold::{Threshold, fluid_threshold, impact_threshold, load_splash, read_table, sweep};

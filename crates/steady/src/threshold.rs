@@ -109,6 +109,16 @@ pub fn sweep(problem: &Problem<'_>, u_stars: &[f64]) -> Result<Vec<SteadyState>,
     u_stars.iter().map(|&u| problem.steady_state(u)).collect()
 }
 
+/// The splash table at `steady.table`, cut to its first
+/// `steady.table_impacts` impacts per cell when that is > 0.
+pub fn read_table(config: &SteadyConfig) -> Result<SplashTable, SteadyError> {
+    let table = SplashTable::read_hdf5(std::path::Path::new(&config.table))?;
+    Ok(match config.table_impacts {
+        0 => table,
+        k => table.first_impacts(k)?,
+    })
+}
+
 /// The splash function `steady.splash` selects: the table read from
 /// `steady.table`, the illustrative synthetic laws, or the published law of
 /// Kok & Renno (2009).
@@ -117,9 +127,7 @@ pub fn load_splash(
     physics: &Physics,
 ) -> Result<Box<dyn SplashFunction>, SteadyError> {
     Ok(match config.splash {
-        SplashSource::Table => {
-            Box::new(SplashTable::read_hdf5(std::path::Path::new(&config.table))?)
-        }
+        SplashSource::Table => Box::new(read_table(config)?),
         SplashSource::Synthetic => Box::new(SyntheticSplash::illustrative(physics)),
         SplashSource::Literature => Box::new(KokRenno2009::new(physics)),
     })

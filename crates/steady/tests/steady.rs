@@ -522,3 +522,36 @@ fn default_config_physics_floors_with_the_shipped_table() {
         st.transport_rate
     );
 }
+
+#[test]
+fn table_impacts_keeps_the_first_impacts_of_every_cell() {
+    let full = SteadyConfig::default();
+    let path = format!("{}/../../{}", env!("CARGO_MANIFEST_DIR"), full.table);
+    let all = steady::read_table(&SteadyConfig {
+        table: path.clone(),
+        ..full.clone()
+    })
+    .unwrap();
+    let cut = steady::read_table(&SteadyConfig {
+        table: path,
+        table_impacts: 2,
+        ..full
+    })
+    .unwrap();
+    let s = all.samples();
+    assert!(
+        (0..s.cells()).all(|c| s.impacts_in(c) > 2),
+        "shipped table too small"
+    );
+    for c in 0..s.cells() {
+        assert_eq!(cut.samples().impacts_in(c), 2);
+        for k in 0..2 {
+            assert_eq!(
+                cut.samples().impact(c, k),
+                s.impact(c, k),
+                "cell {c} impact {k}"
+            );
+        }
+    }
+    assert_eq!(cut.n_impacts(), 2 * s.cells());
+}
