@@ -28,7 +28,9 @@
 //! `q_sd` \[kg/m/s\] per u*, `unconverged` per u*, `threshold_sd` \[m/s\]).
 //!
 //! Also `splash_clamped_fraction` (share of the splash queries clamped onto
-//! the table's boundary; more than 2 % is warned about on stderr) and
+//! the table's boundary; more than 2 % is warned about on stderr, naming the
+//! axes), `splash_clamped_by_axis` (per point: `speed`, `angle`, `shields`,
+//! each `[below, above]` the grid, counts of clamped queries) and
 //! `discarded_liftoffs` (drawn lift-offs dropped: `v_z <= 0` or non-finite).
 
 use clap::Args;
@@ -120,6 +122,10 @@ pub fn run(common: &Common, args: &RunArgs) -> anyhow::Result<()> {
             "splash_source": tr.splash_source,
             "law_fit": law_fit_json(&tr),
             "splash_bootstrap": tr.splash_spread,
+            "splash_clamped_by_axis": s.iter().map(|x| {
+                let a = x.splash_clamped_by_axis;
+                json!({"speed": a[0], "angle": a[1], "shields": a[2]})
+            }).collect::<Vec<_>>(),
             "splash_clamped_fraction": s.iter().map(|x| x.splash_clamped as f64 / x.splash_queries.max(1) as f64).collect::<Vec<_>>(),
             "discarded_liftoffs": s.iter().map(|x| x.discarded_liftoffs).collect::<Vec<_>>(),
             "seconds": secs,
@@ -143,6 +149,21 @@ pub fn run(common: &Common, args: &RunArgs) -> anyhow::Result<()> {
 /// cover the impacts of the steady state).
 pub const CLAMP_WARN_FRACTION: f64 = 0.02;
 
+/// Which ends of which axes the clamped queries of `s` fell beyond, e.g.
+/// "speed above: 120, angle below: 4".
+fn clamped_axes(s: &steady::SteadyState) -> String {
+    let names = ["speed", "angle", "Shields number"];
+    let mut parts = vec![];
+    for (axis, n) in s.splash_clamped_by_axis.iter().zip(names) {
+        for (count, side) in axis.iter().zip(["below", "above"]) {
+            if *count > 0 {
+                parts.push(format!("{n} {side} the grid: {count}"));
+            }
+        }
+    }
+    parts.join(", ")
+}
+
 /// Warnings on stderr for states whose splash queries were clamped more than
 /// [`CLAMP_WARN_FRACTION`] or whose drawn lift-offs were dropped.
 pub fn warn_states(tr: &Transport) {
@@ -150,10 +171,11 @@ pub fn warn_states(tr: &Transport) {
         let f = s.splash_clamped as f64 / s.splash_queries.max(1) as f64;
         if f > CLAMP_WARN_FRACTION {
             eprintln!(
-                "warning: u* = {} m/s: {:.1} % of the splash queries fell outside the table's grid and were clamped onto its boundary (more than {:.0} %): extend the table's axes",
+                "warning: u* = {} m/s: {:.1} % of the splash queries fell outside the table's grid and were clamped onto its boundary (more than {:.0} %): extend the table's axes ({})",
                 s.u_star,
                 100.0 * f,
-                100.0 * CLAMP_WARN_FRACTION
+                100.0 * CLAMP_WARN_FRACTION,
+                clamped_axes(s)
             );
         }
     }

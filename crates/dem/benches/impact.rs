@@ -1,21 +1,24 @@
-//! The cost of one splash-table impact, in impacts per CPU-second and in
+//! The cost of splash-table impacts, in impacts per CPU-second and in
 //! particle-steps per CPU-second:
 //!
 //! * the shipped table's kind of impact: `configs/table_default.toml`'s
-//!   `[dem]` (the default 40 D x 6-layer 2D bed, `k_n = 4e7 m g'/D`), one
-//!   impact at `V = 20 sqrt(gD)`, `alpha = 10 deg`, `tau* = 0.02`, aimed at
-//!   the middle of the bed, with the wind's control run of that bed done
-//!   once beforehand (the table shares it among a bed's impacts);
-//! * `impact_table/v20_a10_s002`: throughput 1 element = 1 impact, so the
+//!   `[dem]` (the default 40 D x 6-layer 2D bed, `k_n = 4e6 m g'/D`, impacts
+//!   ending 2 sqrt(D/g) after the release at the latest), on the table
+//!   build's first bed (`dem::bed::prepare_many` with seed 1, settled as the
+//!   table's beds are), with the wind's control run of that bed done once
+//!   beforehand (the table shares it among a bed's impacts);
+//! * one iteration = [`AIMS`] impacts at `V = 20 sqrt(gD)`, `alpha = 12
+//!   deg`, `tau* = 0.02`, aimed at evenly spaced points of the bed (an
+//!   impact's cost depends strongly on where it lands: a trapped impactor
+//!   the wind keeps rolling runs to the time cap);
+//! * `impact_table/v20_a12_s002`: throughput 1 element = 1 impact, so the
 //!   reported `elem/s` are impacts per CPU-second;
-//! * `impact_table/v20_a10_s002_particle_steps`: the same impact with
-//!   throughput = its mobile grains x steps, so `elem/s` are particle-steps
+//! * `impact_table/v20_a12_s002_particle_steps`: the same impacts with
+//!   throughput = their mobile grains x steps, so `elem/s` are particle-steps
 //!   per CPU-second.
 //!
 //! Times are the benchmark thread's CPU time (`/proc/thread-self/schedstat`,
-//! `iter_custom`): robust on a shared machine. The bed is prepared once by
-//! `dem::bed::prepare` and cached (`aeolian-bench-table2d.h5` in the temp
-//! directory, see `common/mod.rs`).
+//! `iter_custom`): robust on a shared machine.
 //!
 //! ```text
 //! taskset -c 1 cargo bench -p dem --bench impact
@@ -32,6 +35,9 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use dem::DemConfig;
 use dem::experiments::impact::{ImpactSpec, control_run, run_impact};
 
+/// Impacts per iteration, aimed at `(k + 0.5) / AIMS` of the bed length.
+const AIMS: usize = 8;
+
 /// The `[dem]` section of the shipped table's config.
 fn table_config() -> DemConfig {
     let text = include_str!("../../../configs/table_default.toml");
@@ -46,39 +52,52 @@ fn impact(c: &mut Criterion) {
     let p = Physics::default();
     let cfg = table_config();
     cfg.validate(&p).expect("valid table config");
-    let bed = common::prepare_bed::<2>(&cfg, &p, 1, "table2d");
-    let spec = ImpactSpec {
-        speed: 20.0,
-        angle: 10.0,
-        shields: 0.02,
-        aim_x: 0.5,
-        aim_y: 0.5,
+    let bed = dem::bed::prepare_many::<2>(&cfg, &p, 1, 1)
+        .expect("the table's first bed")
+        .remove(0);
+    let specs: Vec<ImpactSpec> = (0..AIMS)
+        .map(|k| ImpactSpec {
+            speed: 20.0,
+            angle: 12.0,
+            shields: 0.02,
+            aim_x: (k as f64 + 0.5) / AIMS as f64,
+            aim_y: 0.5,
+        })
+        .collect();
+    let control = control_run(&bed, 0.02, &cfg, &p).expect("control run");
+    let run_all = || {
+        specs
+            .iter()
+            .map(|s| {
+                run_impact(&bed, s, &cfg, &p, Some(&control), None)
+                    .expect("impact")
+                    .0
+            })
+            .collect::<Vec<_>>()
     };
-    let control = control_run(&bed, spec.shields, &cfg, &p).expect("control run");
-    let (out, _) = run_impact(&bed, &spec, &cfg, &p, Some(&control), None).expect("impact");
-    let particle_steps = out.particle_steps;
+    let outs = run_all();
+    let particle_steps: u64 = outs.iter().map(|o| o.particle_steps).sum();
     eprintln!(
-        "one impact: {} steps, {} particle-steps, {} ejecta",
-        out.steps,
-        out.particle_steps,
-        out.ejecta.len()
+        "{AIMS} impacts: {} steps, {particle_steps} particle-steps, {} at the time cap, {} rebounds, {} ejecta",
+        outs.iter().map(|o| o.steps).sum::<u64>(),
+        outs.iter().filter(|o| !o.came_to_rest).count(),
+        outs.iter().filter(|o| o.rebound.is_some()).count(),
+        outs.iter().map(|o| o.ejecta.len()).sum::<usize>(),
     );
     let mut g = c.benchmark_group("impact_table");
     g.sample_size(10);
     g.warm_up_time(Duration::from_secs(1));
     g.measurement_time(Duration::from_secs(30));
     for (name, elements) in [
-        ("v20_a10_s002", 1),
-        ("v20_a10_s002_particle_steps", particle_steps),
+        ("v20_a12_s002", AIMS as u64),
+        ("v20_a12_s002_particle_steps", particle_steps),
     ] {
         g.throughput(Throughput::Elements(elements));
         g.bench_function(name, |b| {
             b.iter_custom(|iters| {
                 let c0 = common::thread_cpu_time();
                 for _ in 0..iters {
-                    black_box(
-                        run_impact(&bed, &spec, &cfg, &p, Some(&control), None).expect("impact"),
-                    );
+                    black_box(run_all());
                 }
                 Duration::from_secs_f64(common::thread_cpu_time() - c0)
             })

@@ -708,6 +708,17 @@ impl Problem<'_> {
             },
             splash_queries: counts.queries.saturating_sub(run.counts0.queries),
             splash_clamped: counts.clamped.saturating_sub(run.counts0.clamped),
+            splash_clamped_by_axis: {
+                let (c, c0) = (counts, run.counts0);
+                let d = |a: [u64; 2], b: [u64; 2]| {
+                    [a[0].saturating_sub(b[0]), a[1].saturating_sub(b[1])]
+                };
+                [
+                    d(c.speed, c0.speed),
+                    d(c.angle, c0.angle),
+                    d(c.shields, c0.shields),
+                ]
+            },
             discarded_liftoffs: run.discarded,
             hops: run.history.len() * self.steady.samples,
             history: run.history,

@@ -129,6 +129,10 @@ pub struct SteadyState {
     /// the table's grid (0 for analytic splash functions).
     pub splash_queries: u64,
     pub splash_clamped: u64,
+    /// Clamped queries per axis and side, `[speed, angle, Shields][below,
+    /// above]` (a query outside on two axes counts on both): which end of
+    /// which axis the table should extend.
+    pub splash_clamped_by_axis: [[u64; 2]; 3],
     /// Drawn lift-offs dropped because they could not fly (`v_z <= 0`).
     pub discarded_liftoffs: usize,
     /// Hops flown in total.

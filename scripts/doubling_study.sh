@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The convergence study of docs/splash-validation.md ("Impacts per cell"):
+# the steady state on the first 8, 16 and all 32 impacts per cell of the
+# shipped table (`steady.table_impacts`; the first k impacts of a cell are
+# the impacts a build with `realizations = k` runs), each with the
+# bootstrap over the table's impacts (`steady.splash_replicas`), so that
+# every Q, u*_it, saltation impact speed and flux e-folding height carries
+# its uncertainty. Prints the comparison table (JSON in out/doubling/).
+#
+#   bash scripts/doubling_study.sh [aeolian binary] [replicas]
+set -euo pipefail
+bin=${1:-target/release/aeolian}
+reps=${2:-8}
+out=out/doubling
+mkdir -p "$out"
+for k in 8 16 0; do
+    "$bin" run --set steady.table_impacts=$k --set steady.splash_replicas=$reps \
+        --out "$out/k$k" --json > "$out/k$k.json"
+done
+python3 - "$out" <<'PY'
+import json, sys, math
+out = sys.argv[1]
+runs = {k: json.load(open(f"{out}/k{k}.json")) for k in (8, 16, 0)}
+name = {8: "8", 16: "16", 0: "32 (all)"}
+def f(x, e=None, p=4):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "-"
+    return f"{x:.{p}g}" if e is None else f"{x:.{p}g} +- {e:.2g}"
+print("| impacts per cell | u*_it [m/s] | " + " | ".join(f"Q({u}) [kg/m/s]" for u in runs[0]["u_star"]) + " |")
+print("|---" * (2 + len(runs[0]["u_star"])) + "|")
+for k, r in runs.items():
+    th = f(r["impact_threshold"], r["impact_threshold_error"])
+    qs = [f(q, e, 3) for q, e in zip(r["Q"], r["Q_error"])]
+    print(f"| {name[k]} | {th} | " + " | ".join(qs) + " |")
+print()
+print("| impacts per cell | u* [m/s] | saltation impact speed [m/s] | angle [deg] | z_q [cm] | clamped | converged |")
+print("|---|---|---|---|---|---|---|")
+for k, r in runs.items():
+    for i, u in enumerate(r["u_star"]):
+        zq, ze = r["flux_efold_height"][i], r["flux_efold_height_error"][i]
+        zq_s = "-" if zq is None else f"{100*zq:.2f} +- {100*ze:.2f}"
+        print(f"| {name[k]} | {u} | {f(r['saltation_impact_speed'][i], None, 3)} | "
+              f"{f(r['saltation_impact_angle'][i], None, 3)} | {zq_s} | "
+              f"{100*r['splash_clamped_fraction'][i]:.2f} % | {r['converged'][i]} |")
+PY
