@@ -1,20 +1,21 @@
 #!/usr/bin/env bash
 # The convergence study of docs/splash-validation.md ("Impacts per cell"):
 # the steady state on the first 8, 16 and all 32 impacts per cell of the
-# shipped table (`steady.table_impacts`; the first k impacts of a cell are
+# table (default: data/splash_table_wide.h5; `steady.table_impacts`; the first k impacts of a cell are
 # the impacts a build with `realizations = k` runs), each with the
 # bootstrap over the table's impacts (`steady.splash_replicas`), so that
 # every Q, u*_it, saltation impact speed and flux e-folding height carries
 # its uncertainty. Prints the comparison table (JSON in out/doubling/).
 #
-#   bash scripts/doubling_study.sh [aeolian binary] [replicas]
+#   bash scripts/doubling_study.sh [aeolian binary] [replicas] [table]
 set -euo pipefail
 bin=${1:-target/release/aeolian}
 reps=${2:-8}
+table=${3:-data/splash_table_wide.h5}
 out=out/doubling
 mkdir -p "$out"
 for k in 8 16 0; do
-    "$bin" run --set steady.table_impacts=$k --set steady.splash_replicas=$reps \
+    "$bin" run --set steady.table="$table" --set steady.table_impacts=$k --set steady.splash_replicas=$reps \
         --out "$out/k$k" --json > "$out/k$k.json"
 done
 python3 - "$out" <<'PY'

@@ -1,7 +1,7 @@
 //! The cost of splash-table impacts, in impacts per CPU-second and in
 //! particle-steps per CPU-second:
 //!
-//! * the shipped table's kind of impact: `configs/table_default.toml`'s
+//! * the wide table's kind of impact (`data/splash_table_wide.h5`): `configs/table_wide.toml`'s
 //!   `[dem]` (the default 40 D x 6-layer 2D bed, `k_n = 4e6 m g'/D`, impacts
 //!   ending 2 sqrt(D/g) after the release at the latest), on the table
 //!   build's first bed (`dem::bed::prepare_many` with seed 1, settled as the
@@ -38,13 +38,13 @@ use dem::experiments::impact::{ImpactSpec, control_run, run_impact};
 /// Impacts per iteration, aimed at `(k + 0.5) / AIMS` of the bed length.
 const AIMS: usize = 8;
 
-/// The `[dem]` section of the shipped table's config.
+/// The `[dem]` section of the wide table's config.
 fn table_config() -> DemConfig {
-    let text = include_str!("../../../configs/table_default.toml");
-    let doc: toml::Table = toml::from_str(text).expect("configs/table_default.toml");
+    let text = include_str!("../../../configs/table_wide.toml");
+    let doc: toml::Table = toml::from_str(text).expect("configs/table_wide.toml");
     doc.get("dem")
         .cloned()
-        .map(|d| d.try_into().expect("[dem] of configs/table_default.toml"))
+        .map(|d| d.try_into().expect("[dem] of configs/table_wide.toml"))
         .unwrap_or_default()
 }
 

@@ -3,7 +3,7 @@
 //! and the time cap of an impact (`dem.impact.duration`).
 //!
 //! For each variant (a `[dem]` stiffness and steps per contact on top of
-//! `configs/table_default.toml`'s `[dem]`), `--beds` beds are prepared (seed
+//! `configs/table_wide.toml`'s `[dem]`), `--beds` beds are prepared (seed
 //! 1, as the table build), a control run of each bed at every Shields number
 //! lists the grains the wind alone ejects, and `--impacts` impacts per
 //! condition are run with aim points from the stream `(7, condition,
@@ -99,13 +99,13 @@ fn parse_args() -> Args {
     a
 }
 
-/// The `[dem]` section of the shipped table's config.
+/// The `[dem]` section of the wide table's config.
 fn table_config() -> DemConfig {
-    let text = include_str!("../../../configs/table_default.toml");
-    let doc: toml::Table = toml::from_str(text).expect("configs/table_default.toml");
+    let text = include_str!("../../../configs/table_wide.toml");
+    let doc: toml::Table = toml::from_str(text).expect("configs/table_wide.toml");
     doc.get("dem")
         .cloned()
-        .map(|d| d.try_into().expect("[dem] of configs/table_default.toml"))
+        .map(|d| d.try_into().expect("[dem] of configs/table_wide.toml"))
         .unwrap_or_default()
 }
 

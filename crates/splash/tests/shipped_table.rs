@@ -15,7 +15,20 @@ const SLOW: f64 = 3.0;
 
 #[test]
 fn rebound_probability_falls_towards_zero_for_slow_impacts() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/splash_table.h5");
+    slow_impacts_do_not_rebound("data/splash_table.h5");
+}
+
+/// The same on the wide table (`configs/table_wide.toml`, 32 impacts per
+/// cell down to 0.75 sqrt(gD)).
+#[test]
+fn the_wide_tables_rebound_probability_falls_towards_zero_too() {
+    slow_impacts_do_not_rebound("data/splash_table_wide.h5");
+}
+
+fn slow_impacts_do_not_rebound(table: &str) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(table);
     let t = SplashTable::read_hdf5(&path).expect("the shipped table reads");
     let ax = t.axes().clone();
     let mut slow_cells = 0;
