@@ -151,6 +151,17 @@ pub fn drag_per_mass(physics: &Physics, law: &Drag, w: [f64; 2]) -> [f64; 2] {
 
 /// The drag of one grain size in one fluid, with the constants of
 /// [`drag_per_mass`] precomputed (the integrator's inner loop).
+///
+/// For [`Drag::Cheng1997`] the product `C_D(Re) |w|` that the force needs is
+/// evaluated in the rearranged closed form
+/// `C_D |w| = ((32/Re)^(2/3) + 1)^(3/2) |w| = (K + |w|^(2/3))^(3/2)`
+/// (the `1` is [`CHENG_NEWTON_COEFFICIENT`]),
+/// `K = (32 nu / D)^(2/3)` (the same law: multiply the bracket by
+/// `|w|^(2/3)` and the power by `|w|^-1`), with `|w|^(2/3) = (|w|^2)^(1/3)`:
+/// one `exp`/`ln` pair and one square root per evaluation instead of two
+/// square roots, a division and the `exp`/`ln` pair of `(32/Re)^(2/3)`,
+/// a shorter chain of dependent operations in every Runge-Kutta stage
+/// (issue 9; agrees with [`cheng_1997`] to rounding, tested).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GrainDrag {
     law: Drag,
@@ -158,25 +169,37 @@ pub struct GrainDrag {
     k: f64,
     /// `D / nu` \[s/m\].
     re_per_speed: f64,
+    /// `K = (32 nu / D)^(2/3)` \[m^(2/3) s^(-2/3)\] of the rearranged Cheng law.
+    cheng_k: f64,
 }
 
 impl GrainDrag {
     pub fn new(physics: &Physics, law: Drag) -> Self {
+        let re_per_speed = physics.diameter / physics.viscosity;
         Self {
             law,
             k: DRAG_PREFACTOR * physics.fluid_density / (physics.grain_density * physics.diameter),
-            re_per_speed: physics.diameter / physics.viscosity,
+            re_per_speed,
+            cheng_k: (CHENG_STOKES_CONSTANT / re_per_speed).powf(2.0 / 3.0),
         }
     }
 
     /// [`drag_per_mass`] \[m/s^2\] for `w = u - v` \[m/s\].
     #[inline]
     pub fn per_mass(&self, w: [f64; 2]) -> [f64; 2] {
-        let speed = (w[0] * w[0] + w[1] * w[1]).sqrt();
-        if speed == 0.0 {
+        let s = w[0] * w[0] + w[1] * w[1];
+        if s == 0.0 {
             return [0.0, 0.0];
         }
-        let c = self.k * self.law.coefficient(speed * self.re_per_speed) * speed;
+        let cd_speed = if let Drag::Cheng1997 = self.law {
+            // (K + C |w|^(2/3))^(3/2), C = CHENG_NEWTON_COEFFICIENT
+            let b = self.cheng_k + CHENG_NEWTON_COEFFICIENT * (s.ln() * (1.0 / 3.0)).exp();
+            b * b.sqrt()
+        } else {
+            let speed = s.sqrt();
+            self.law.coefficient(speed * self.re_per_speed) * speed
+        };
+        let c = self.k * cd_speed;
         [c * w[0], c * w[1]]
     }
 }
@@ -240,6 +263,33 @@ mod tests {
             "{}",
             cheng_1997(10.0)
         );
+    }
+
+    /// The rearranged Cheng law of [`GrainDrag::per_mass`] is the law:
+    /// against `(3/4)(rho_f/rho_p) C_D(Re) |w| w / D` from [`cheng_1997`],
+    /// for relative speeds from creeping flow to far beyond saltation, in
+    /// both components and every direction.
+    #[test]
+    fn rearranged_cheng_drag_is_cheng_drag() {
+        let p = Physics::default();
+        let g = GrainDrag::new(&p, Drag::Cheng1997);
+        let k = DRAG_PREFACTOR * p.fluid_density / (p.grain_density * p.diameter);
+        let mut worst: f64 = 0.0;
+        for i in 0..=2000 {
+            let speed = 10f64.powf(-9.0 + 12.0 * i as f64 / 2000.0);
+            let dir = 0.37 * i as f64;
+            let w = [speed * dir.cos(), speed * dir.sin()];
+            let re = speed * p.diameter / p.viscosity;
+            let direct = k * cheng_1997(re) * speed;
+            let a = g.per_mass(w);
+            for j in 0..2 {
+                if w[j].abs() > 1e-3 * speed {
+                    worst = worst.max((a[j] / (direct * w[j]) - 1.0).abs());
+                }
+            }
+        }
+        assert!(worst < 1e-13, "{worst:e}");
+        assert_eq!(g.per_mass([0.0, 0.0]), [0.0, 0.0]);
     }
 
     /// The root against the closed forms where they exist (not against the

@@ -215,6 +215,11 @@ pub fn initial_step(
     (100.0 * h0).min(h1)
 }
 
+/// A Newton step in `theta` (units of the step) below which [`Dense::root_from`]
+/// stops: with `|g''/g'|` of order 1 to 100 on a step, the error left is
+/// below `1e-16`, the resolution of `theta`.
+pub const NEWTON_CONVERGED: f64 = 1e-9;
+
 /// The dense output of an accepted step, in power form
 /// `y(t0 + theta h) = c0 + c1 theta + c2 theta^2 + c3 theta^3 + c4 theta^4`,
 /// `theta` in `[0, 1]`: Hairer's 4th-order continuous extension of DOPRI5
@@ -271,14 +276,34 @@ impl Dense {
 
     /// The `theta` in `[lo, hi]` where `g(theta) = 0`, for `g` with a sign change
     /// on the bracket and derivative `dg`: Newton's method safeguarded by
-    /// bisection, to the resolution of `f64`.
-    pub fn root(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    /// bisection, from the bracket's midpoint, to the resolution of `f64`.
+    pub fn root(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+        Self::root_from(g, dg, lo, hi, 0.5 * (lo + hi))
+    }
+
+    /// [`Dense::root`] from the first guess `start` in `(lo, hi)` (the
+    /// midpoint if it is not inside). Besides the `f64` resolution of the
+    /// bracket or of the iterate, the iteration stops after a Newton step
+    /// smaller than [`NEWTON_CONVERGED`]: Newton converges quadratically,
+    /// so the error left after it is of order that step squared times
+    /// `|g''/g'|`, below the resolution of `theta`.
+    pub fn root_from(
+        g: impl Fn(f64) -> f64,
+        dg: impl Fn(f64) -> f64,
+        mut lo: f64,
+        mut hi: f64,
+        start: f64,
+    ) -> f64 {
         let glo = g(lo);
         if glo == 0.0 {
             return lo;
         }
         let rising = glo < 0.0;
-        let mut th = 0.5 * (lo + hi);
+        let mut th = if start > lo && start < hi {
+            start
+        } else {
+            0.5 * (lo + hi)
+        };
         for _ in 0..100 {
             let v = g(th);
             if v == 0.0 {
@@ -296,8 +321,10 @@ impl Dense {
             } else {
                 0.5 * (lo + hi)
             };
-            if (next - th).abs() <= 4.0 * f64::EPSILON * th.abs().max(f64::MIN_POSITIVE)
+            let step = (next - th).abs();
+            if step <= 4.0 * f64::EPSILON * th.abs().max(f64::MIN_POSITIVE)
                 || hi - lo <= f64::EPSILON
+                || (next == newton && step <= NEWTON_CONVERGED)
             {
                 return next;
             }
@@ -306,9 +333,20 @@ impl Dense {
         th
     }
 
-    /// `theta` in `[lo, hi]` where component `i` equals `target` (sign change assumed).
+    /// `theta` in `[lo, hi]` where component `i` equals `target` (sign change
+    /// assumed), from the linear interpolation of the component between the
+    /// bracket's ends (within a fraction of the bracket of the root on a
+    /// monotone piece of a step, so that Newton needs two or three iterations).
     pub fn crossing(&self, i: usize, target: f64, lo: f64, hi: f64) -> f64 {
-        Self::root(|t| self.value(i, t) - target, |t| self.slope(i, t), lo, hi)
+        let (glo, ghi) = (self.value(i, lo) - target, self.value(i, hi) - target);
+        let start = lo + (hi - lo) * glo / (glo - ghi);
+        Self::root_from(
+            |t| self.value(i, t) - target,
+            |t| self.slope(i, t),
+            lo,
+            hi,
+            start,
+        )
     }
 
     /// `theta` in `[lo, hi]` where component `i` is extremal (its slope changes sign).
@@ -366,6 +404,36 @@ mod tests {
         }
         assert!((y[0] - (-1.0f64).exp()).abs() < 1e-9, "{}", y[0]);
         assert!(worst_dense < 1e-9, "{worst_dense}");
+    }
+
+    /// Crossings of a quartic with known roots, from the interpolated start:
+    /// `(t - 0.3)(t + 2)(t^2 + 1) = t^4 + 1.7 t^3 + 0.4 t^2 + 1.7 t - 0.6`
+    /// crosses 0 at 0.3 only in [0, 1]; its value there plus an offset is
+    /// crossed where the shifted quartic vanishes (checked by a bisection to
+    /// the last bit, independent of the Newton iteration).
+    #[test]
+    fn crossings_of_a_quartic_are_exact() {
+        let q = [-0.6, 1.7, 0.4, 1.7, 1.0];
+        let mut c = [[0.0; N]; 5];
+        for (j, v) in q.iter().enumerate() {
+            c[j][1] = *v;
+        }
+        let d = Dense { h: 1.0, c };
+        let th = d.crossing(1, 0.0, 0.0, 1.0);
+        assert!((th - 0.3).abs() <= 2.0 * f64::EPSILON, "{th}");
+        let f = |t: f64| -0.6 + t * (1.7 + t * (0.4 + t * (1.7 + t)));
+        for target in [-0.55, -0.3, 0.1, 1.0, 3.5] {
+            let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+            while hi - lo > f64::EPSILON {
+                let m = 0.5 * (lo + hi);
+                if f(m) < target { lo = m } else { hi = m }
+            }
+            let th = d.crossing(1, target, 0.0, 1.0);
+            assert!(
+                (th - lo).abs() <= 4.0 * f64::EPSILON,
+                "{target}: {th} vs {lo}"
+            );
+        }
     }
 
     /// The 5th-order solution integrates a quartic exactly; the dense output
