@@ -70,11 +70,11 @@ pub struct SteadyConfig {
     /// Critical Shields number of the fluid threshold (from the DEM mobility
     /// experiment; the seed paper finds about 0.03).
     pub critical_shields: f64,
-    /// Lower end of the bisection bracket of the impact threshold \[m/s\].
+    /// Lower end of the search bracket of the impact threshold \[m/s\].
     pub threshold_u_star_min: f64,
     /// Upper end of the bracket \[m/s\].
     pub threshold_u_star_max: f64,
-    /// Bisection stops when the bracket is narrower than this \[m/s\].
+    /// The search stops when the bracket is narrower than this \[m/s\].
     pub threshold_tolerance: f64,
     /// Friction velocities of the `Q(u*)` sweep \[m/s\], strictly increasing.
     pub u_stars: Vec<f64>,
