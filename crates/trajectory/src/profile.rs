@@ -180,8 +180,10 @@ impl<'g> ProfileTally<'g> {
         if zb > za {
             let first = e.partition_point(|&v| v < za).max(1);
             let last = e.partition_point(|&v| v < zb);
+            let mut z = za;
             for k in first..last {
-                let tc = d.crossing(1, e[k], t, tb);
+                let tc = d.crossing_between(1, e[k], (t, z), (tb, zb));
+                z = e[k];
                 let xc = d.value(0, tc);
                 self.time[self.bin] += w * (tc - t) * d.h;
                 self.distance[self.bin] += w * (xc - x);
@@ -195,8 +197,10 @@ impl<'g> ProfileTally<'g> {
         } else if zb < za {
             let first = e.partition_point(|&v| v < zb).max(1);
             let last = e.partition_point(|&v| v < za);
+            let mut z = za;
             for k in (first..last).rev() {
-                let tc = d.crossing(1, e[k], t, tb);
+                let tc = d.crossing_between(1, e[k], (t, z), (tb, zb));
+                z = e[k];
                 let xc = d.value(0, tc);
                 self.time[self.bin] += w * (tc - t) * d.h;
                 self.distance[self.bin] += w * (xc - x);

@@ -152,13 +152,16 @@ pub struct Controller {
 
 /// Floor of the remembered error of the predictive controller (RADAU5's `1e-2`).
 const PREDICTIVE_ERR_FLOOR: f64 = 1e-2;
+/// `PREDICTIVE_ERR_FLOOR^(1/5) = 10^(-2/5)` (tested).
+const PREDICTIVE_ERR_FLOOR_FIFTH_ROOT: f64 = 0.398_107_170_553_497_25;
 
 impl Controller {
     /// Next step size after an accepted step `h` with error `err`; no growth
     /// right after a rejection.
     pub fn accepted(&mut self, h: f64, err: f64, after_rejection: bool) -> f64 {
-        // one power per step: q = err^(1/5)
-        let q = err.max(1e-10).powf(0.2);
+        // one power per step: q = err^(1/5), as exp(ln(err) / 5) (the
+        // platform's exp and ln take half the time of its pow)
+        let q = (err.max(1e-10).ln() * 0.2).exp();
         let mut fac = (SAFETY / q).clamp(MIN_SHRINK, MAX_GROWTH);
         if let Some((h_prev, q_prev)) = self.prev {
             let pred = (SAFETY * (h / h_prev) * q_prev / (q * q)).clamp(MIN_SHRINK, MAX_GROWTH);
@@ -170,7 +173,7 @@ impl Controller {
         let q_floor = if err >= PREDICTIVE_ERR_FLOOR {
             q
         } else {
-            PREDICTIVE_ERR_FLOOR.powf(0.2)
+            PREDICTIVE_ERR_FLOOR_FIFTH_ROOT
         };
         self.prev = Some((h, q_floor));
         h * fac
@@ -290,11 +293,23 @@ impl Dense {
     pub fn root_from(
         g: impl Fn(f64) -> f64,
         dg: impl Fn(f64) -> f64,
-        mut lo: f64,
-        mut hi: f64,
+        lo: f64,
+        hi: f64,
         start: f64,
     ) -> f64 {
         let glo = g(lo);
+        Self::root_known(g, dg, lo, hi, glo, start)
+    }
+
+    /// [`Dense::root_from`] with `g(lo)` known.
+    fn root_known(
+        g: impl Fn(f64) -> f64,
+        dg: impl Fn(f64) -> f64,
+        mut lo: f64,
+        mut hi: f64,
+        glo: f64,
+        start: f64,
+    ) -> f64 {
         if glo == 0.0 {
             return lo;
         }
@@ -338,13 +353,21 @@ impl Dense {
     /// bracket's ends (within a fraction of the bracket of the root on a
     /// monotone piece of a step, so that Newton needs two or three iterations).
     pub fn crossing(&self, i: usize, target: f64, lo: f64, hi: f64) -> f64 {
-        let (glo, ghi) = (self.value(i, lo) - target, self.value(i, hi) - target);
-        let start = lo + (hi - lo) * glo / (glo - ghi);
-        Self::root_from(
+        self.crossing_between(i, target, (lo, self.value(i, lo)), (hi, self.value(i, hi)))
+    }
+
+    /// [`Dense::crossing`] with the component's values at the ends known,
+    /// `(lo, y_i(lo))` and `(hi, y_i(hi))` (the profile tally knows them: the
+    /// previous edge crossed, the end of the piece).
+    pub fn crossing_between(&self, i: usize, target: f64, lo: (f64, f64), hi: (f64, f64)) -> f64 {
+        let (glo, ghi) = (lo.1 - target, hi.1 - target);
+        let start = lo.0 + (hi.0 - lo.0) * glo / (glo - ghi);
+        Self::root_known(
             |t| self.value(i, t) - target,
             |t| self.slope(i, t),
-            lo,
-            hi,
+            lo.0,
+            hi.0,
+            glo,
             start,
         )
     }
@@ -404,6 +427,16 @@ mod tests {
         }
         assert!((y[0] - (-1.0f64).exp()).abs() < 1e-9, "{}", y[0]);
         assert!(worst_dense < 1e-9, "{worst_dense}");
+    }
+
+    #[test]
+    fn controller_constants() {
+        assert!(
+            (PREDICTIVE_ERR_FLOOR.powf(0.2) / PREDICTIVE_ERR_FLOOR_FIFTH_ROOT - 1.0).abs() < 1e-15
+        );
+        // the classical factor 0.9 err^(-1/5) on the first step, e.g. err = 1/32 -> 1.8
+        let mut c = Controller::default();
+        assert!((c.accepted(1.0, 1.0 / 32.0, false) - 1.8).abs() < 1e-14);
     }
 
     /// Crossings of a quartic with known roots, from the interpolated start:

@@ -61,7 +61,9 @@ impl LogLaw {
 #[inline]
 pub fn log_law(u_star: f64, kappa: f64, z0: f64, z: f64) -> f64 {
     if z > z0 {
-        u_star / kappa * (z / z0).ln()
+        // z / z0 as z (1 / z0): the reciprocal does not wait for z, so in the
+        // integrator only a multiplication precedes the ln of each stage
+        u_star / kappa * (z * z0.recip()).ln()
     } else {
         0.0
     }
@@ -126,7 +128,24 @@ pub struct ModifiedWind {
     s2: Vec<f64>,
     /// `u` at the nodes \[m/s\].
     u: Vec<f64>,
+    /// Per segment `k` (from node `k` to `k + 1`): `d s2 / d xi` and
+    /// `sqrt(max(s2_k, 0))`, so that [`WindProfile::speed`] needs no division
+    /// for the interpolation and one square root less.
+    slope: Vec<f64>,
+    root: Vec<f64>,
+    /// `1 / kappa`.
+    inv_kappa: f64,
+    /// Segment lookup: `BUCKETS_PER_SEGMENT` equal buckets per segment on
+    /// average between the first and the last node, each holding the segment
+    /// of its left end; `(xi_last - xi_0) / buckets` inverted.
+    bucket_segment: Vec<usize>,
+    inv_bucket_width: f64,
 }
+
+/// Buckets of the segment lookup of [`ModifiedWind`] per segment, on average
+/// (log-spaced nodes have equal segments in `xi`: one bucket start per
+/// segment or two, found in one step of the walk).
+const BUCKETS_PER_SEGMENT: usize = 4;
 
 /// `int_{xi_a}^{xi_b} sqrt(max(s2, 0)) dxi` for `s2` linear in `xi` from `s2a` to `s2b`.
 fn segment_integral(dxi: f64, s2a: f64, s2b: f64) -> f64 {
@@ -206,6 +225,30 @@ impl ModifiedWind {
             let du = segment_integral(xi[k] - xi[k - 1], s2[k - 1], s2[k]) / kappa;
             u.push(u[k - 1] + du);
         }
+        let n = xi.len();
+        let slope: Vec<f64> = (0..n)
+            .map(|k| {
+                if k + 1 < n {
+                    (s2[k + 1] - s2[k]) / (xi[k + 1] - xi[k])
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let root = s2.iter().map(|v| v.max(0.0).sqrt()).collect();
+        let span = xi[n - 1] - xi[0];
+        let buckets = (BUCKETS_PER_SEGMENT * (n - 1)).max(1);
+        let inv_bucket_width = if span > 0.0 {
+            buckets as f64 / span
+        } else {
+            0.0
+        };
+        let bucket_segment = (0..buckets)
+            .map(|b| {
+                let left = xi[0] + b as f64 * span / buckets as f64;
+                xi.partition_point(|&x| x <= left).saturating_sub(1)
+            })
+            .collect();
         Ok(Self {
             u_star,
             kappa,
@@ -213,7 +256,37 @@ impl ModifiedWind {
             xi,
             s2,
             u,
+            slope,
+            root,
+            inv_kappa: 1.0 / kappa,
+            bucket_segment,
+            inv_bucket_width,
         })
+    }
+
+    /// The segment `k` with `xi_k <= xi < xi_{k+1}` (the last node's index at
+    /// or beyond it, 0 at or below the first): the index
+    /// `partition_point(x <= xi) - 1` of a binary search, from the bucket
+    /// lookup and a walk of a step or two (tested against the search).
+    #[inline]
+    fn segment(&self, xi: f64) -> usize {
+        let x = &self.xi;
+        let n = x.len();
+        if !(xi < x[n - 1]) {
+            return n - 1;
+        }
+        if !(xi > x[0]) {
+            return 0;
+        }
+        let b = ((xi - x[0]) * self.inv_bucket_width) as usize;
+        let mut k = self.bucket_segment[b.min(self.bucket_segment.len() - 1)];
+        while k + 1 < n && x[k + 1] <= xi {
+            k += 1;
+        }
+        while k > 0 && x[k] > xi {
+            k -= 1;
+        }
+        k
     }
 
     /// Friction velocity `u*` \[m/s\] far above the grains (where `tau_g = 0`).
@@ -229,13 +302,9 @@ impl ModifiedWind {
     /// Index of the segment holding `xi` and `tau_f/rho_f` there (unclamped).
     #[inline]
     fn locate(&self, xi: f64) -> (usize, f64) {
-        let k = self.xi.partition_point(|&x| x <= xi).saturating_sub(1);
-        if k + 1 >= self.xi.len() {
-            (k, self.s2[k])
-        } else {
-            let f = (xi - self.xi[k]) / (self.xi[k + 1] - self.xi[k]);
-            (k, self.s2[k] + f * (self.s2[k + 1] - self.s2[k]))
-        }
+        let k = self.segment(xi);
+        // constant beyond the last node (slope 0 there)
+        (k, self.s2[k] + (xi - self.xi[k]) * self.slope[k])
     }
 
     /// Fluid shear stress over density, `tau_f(z)/rho_f` \[m^2/s^2\], clamped at 0.
@@ -252,7 +321,19 @@ impl WindProfile for ModifiedWind {
         }
         let xi = z.ln();
         let (k, s2) = self.locate(xi);
-        self.u[k] + segment_integral(xi - self.xi[k], self.s2[k], s2) / self.kappa
+        let (s2a, a, dxi) = (self.s2[k], self.root[k], xi - self.xi[k]);
+        let integral = if s2a >= 0.0 && s2 >= 0.0 {
+            // segment_integral's first case, with the precomputed sqrt(s2a)
+            let b = s2.sqrt();
+            if a + b == 0.0 {
+                0.0
+            } else {
+                2.0 * dxi / 3.0 * (s2a + a * b + s2) / (a + b)
+            }
+        } else {
+            segment_integral(dxi, s2a, s2)
+        };
+        self.u[k] + integral * self.inv_kappa
     }
 
     fn friction_velocity(&self, z: f64) -> Option<f64> {
@@ -348,6 +429,32 @@ mod tests {
             let v = w.speed(1e-6 * 1.05f64.powi(i));
             assert!(v >= last);
             last = v;
+        }
+    }
+
+    /// The bucket lookup finds the segment a binary search finds, on
+    /// log-spaced nodes (the profile grid), on irregular ones, at the nodes
+    /// themselves and beyond both ends.
+    #[test]
+    fn segment_lookup_is_the_binary_search() {
+        let log: Vec<f64> = (0..61)
+            .map(|i| if i == 0 { 0.0 } else { 1e-5 * 1.2f64.powi(i) })
+            .collect();
+        let irregular = [0.0, 2e-5, 2.1e-5, 3e-4, 0.2, 0.21, 5.0];
+        for h in [&log[..], &irregular[..]] {
+            let w = ModifiedWind::new(U, K, Z0, RHO, h, &vec![0.01; h.len()]).unwrap();
+            let mut probes: Vec<f64> = w.xi.clone();
+            for i in 0..5000 {
+                probes.push(Z0.ln() - 1.0 + 16.0 * i as f64 / 5000.0);
+            }
+            for x in w.xi.iter() {
+                probes.push(x.next_up());
+                probes.push(x.next_down());
+            }
+            for xi in probes {
+                let search = w.xi.partition_point(|&x| x <= xi).saturating_sub(1);
+                assert_eq!(w.segment(xi), search, "xi = {xi}");
+            }
         }
     }
 
