@@ -42,7 +42,8 @@
 //!    which lowers `Lambda`): "no sustained saltation", `Q = 0`.
 //! 2. *Coupled stage*, `steady.generations` populations. For each, with the
 //!    population held fixed, find `T` with `Lambda(T) = 1`: a secant in
-//!    `x = ln(1 - T)` inside the bracket `[T_lo, T_hi]` known so far (`Lambda > 1`
+//!    `x = ln(1 - T)` (steps of at most [`MAX_SECANT_STEP`]) inside the
+//!    bracket `[T_lo, T_hi]` known so far (`Lambda > 1`
 //!    at `T_lo`, `< 1` at `T_hi`), falling back to reducing `1 - T` fourfold
 //!    (no upper end yet) or to geometric bisection of `1 - T`. At each trial
 //!    `T` the wind is iterated, `tau_g <- (1 - omega) tau_g + omega tau_g,new`
@@ -106,6 +107,13 @@ pub const MIN_WIND_RELAXATION: f64 = 1.0 / 16.0;
 /// this shape carries it; the grains take ever less momentum from an ever
 /// weaker wind).
 pub const RUNAWAY_RATE_FACTOR: f64 = 100.0;
+/// Largest step of the secant for the bed stress fraction in `x = ln(1 - T)`:
+/// `ln 2`, at most a halving or doubling of the bed fluid stress `1 - T` per
+/// trial. Two close trials whose `Lambda - 1` differ by less than their Monte
+/// Carlo and wind-iteration errors give a secant that points far away (issue
+/// 9: at u* = 0.5 m/s a jump from `T = 0.980` to `0.998`, an unattainable
+/// stress whose wind solve ran away over 28 ensembles, a third of the point).
+pub const MAX_SECANT_STEP: f64 = std::f64::consts::LN_2;
 /// Fraction of the current `|Lambda - 1|` to which the wind is converged
 /// before the next step in `T` (inexact solves).
 pub const WIND_TOLERANCE_FRACTION: f64 = 0.1;
@@ -495,7 +503,11 @@ impl Problem<'_> {
             }
             let (t0, f0) = previous;
             previous = (t, f);
-            let secant = 1.0 - (x(t) - f * (x(t) - x(t0)) / (f - f0)).exp();
+            // the secant in x, its step limited to MAX_SECANT_STEP (a noisy
+            // pair of close trials can point far away)
+            let xs = x(t) - f * (x(t) - x(t0)) / (f - f0);
+            let xs = xs.clamp(x(t) - MAX_SECANT_STEP, x(t) + MAX_SECANT_STEP);
+            let secant = 1.0 - xs.exp();
             t = if secant.is_finite() && secant > lo && secant < hi {
                 secant
             } else if hi >= 1.0 {
