@@ -521,6 +521,27 @@ fn default_config_physics_floors_with_the_shipped_table() {
         "Q = {}",
         st.transport_rate
     );
+    secant_steps_are_bounded(&p);
+}
+
+/// The secant for the bed stress fraction takes bounded steps (issue 9): at
+/// u* = 0.5 m/s on the default config and the shipped table, two close
+/// trials with nearly equal `Lambda - 1` used to send the secant from
+/// `T = 0.980` to `0.998`, a stress no rate of that population carries, whose
+/// wind solve ran away over 28 ensembles before it was declared unattainable
+/// (98 ensembles for the point; a trial at 169 times the steady rate). With
+/// the step limited to `steady::driver::MAX_SECANT_STEP` no trial's lift-off
+/// rate runs away and the point takes 61 ensembles.
+fn secant_steps_are_bounded(p: &Problem<'_>) {
+    let s = p.steady_state(0.5).unwrap();
+    assert_eq!(s.outcome, Outcome::Converged);
+    let worst = s.history.iter().map(|h| h.liftoff_rate).fold(0.0, f64::max);
+    assert!(
+        worst < 3.0 * s.liftoff_rate,
+        "a trial flew at {worst:e} /m^2/s, {:.1} times the steady rate",
+        worst / s.liftoff_rate
+    );
+    assert!(s.history.len() <= 70, "{} ensembles", s.history.len());
 }
 
 #[test]
