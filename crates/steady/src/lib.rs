@@ -9,7 +9,7 @@
 //!   and the grain-modified wind that closes the momentum balance
 //!   ([`Problem::steady_state`], algorithm in [`driver`]), reported with its
 //!   residuals and iteration history ([`SteadyState`]);
-//! * the impact threshold (bisection on the existence of a steady state) and
+//! * the impact threshold (Brent's bracketing search on the existence of a steady state) and
 //!   the fluid threshold (from a critical Shields number) ([`threshold`]);
 //! * `u*` sweeps ([`sweep`]) and the classical transport laws for comparison
 //!   ([`laws`]);
