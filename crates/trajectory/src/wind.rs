@@ -272,10 +272,10 @@ impl ModifiedWind {
     fn segment(&self, xi: f64) -> usize {
         let x = &self.xi;
         let n = x.len();
-        if !(xi < x[n - 1]) {
+        if xi >= x[n - 1] {
             return n - 1;
         }
-        if !(xi > x[0]) {
+        if xi <= x[0] {
             return 0;
         }
         let b = ((xi - x[0]) * self.inv_bucket_width) as usize;
