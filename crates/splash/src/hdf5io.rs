@@ -16,6 +16,7 @@ use hdf5::{File, Group, H5Type};
 
 use crate::axes::Axes;
 use crate::error::{Result, SplashError};
+use crate::fit::SplashFit;
 use crate::record::ImpactRecord;
 use crate::shard::Shard;
 use crate::stats::CellStats;
@@ -41,7 +42,7 @@ const SPEED_UNITS: &str = "sqrt(g D)";
 
 /// Read a dataset as flat row-major data, checking its shape, and its size
 /// against the machine's memory, before anything is allocated.
-fn read_dataset<T: H5Type>(g: &Group, name: &str, shape: &[usize]) -> Result<Vec<T>> {
+pub(crate) fn read_dataset<T: H5Type>(g: &Group, name: &str, shape: &[usize]) -> Result<Vec<T>> {
     let ds = g.dataset(name)?;
     if ds.shape() != shape {
         return Err(SplashError::Invalid(format!(
@@ -88,6 +89,16 @@ fn check_format(root: &Group, format: &str, versions: &[u32]) -> Result<u32> {
         )));
     }
     Ok(v)
+}
+
+/// The root's format, which must be a table's (any version read); returns
+/// the version.
+pub(crate) fn check_table_format(root: &Group) -> Result<u32> {
+    check_format(
+        root,
+        TABLE_FORMAT,
+        &[FORMAT_VERSION_AXES_GROUP, FORMAT_VERSION],
+    )
 }
 
 /// The per-impact sample datasets (`rebounded`, `rebound_velocity`,
@@ -276,12 +287,25 @@ impl SplashTable {
     /// the project's HDF5 module (format attributes, provenance, dimension
     /// scales, equal content giving equal bytes).
     pub fn write_hdf5(&self, path: &Path) -> Result<()> {
+        self.write_hdf5_with_fit(path, None)
+    }
+
+    /// [`Self::write_hdf5`] with the fitted law `fit` in the group `/fit`
+    /// (docs/hdf5.md); `None` writes the table alone, byte for byte the file
+    /// of [`Self::write_hdf5`].
+    pub fn write_hdf5_with_fit(&self, path: &Path, fit: Option<&SplashFit>) -> Result<()> {
         h5::write_file(
             path,
             TABLE_FORMAT,
             FORMAT_VERSION,
             Some(self.provenance()),
-            |f| -> Result<()> { Ok(self.write_into(f)?) },
+            |f| -> Result<()> {
+                self.write_into(f)?;
+                if let Some(fit) = fit {
+                    crate::fit::hdf5::write_fit(f, fit)?;
+                }
+                Ok(())
+            },
         )
         .map_err(|e| e.in_file(path))
     }
@@ -385,11 +409,7 @@ impl SplashTable {
 
     fn read_from(path: &Path) -> Result<Self> {
         let f = File::open(path)?;
-        let version = check_format(
-            &f,
-            TABLE_FORMAT,
-            &[FORMAT_VERSION_AXES_GROUP, FORMAT_VERSION],
-        )?;
+        let version = check_table_format(&f)?;
         let provenance = Provenance::read_hdf5(&f)?;
         let (ag, axes_prefix) = if version == FORMAT_VERSION_AXES_GROUP {
             (f.group("axes")?, "axes/")

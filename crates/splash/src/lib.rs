@@ -32,7 +32,13 @@
 //! * [`SplashFunction`]: the sampling trait consumers use, implemented by the
 //!   table and by [`SyntheticSplash`] (closed-form laws with known moments,
 //!   for tests), and by [`KokRenno2009`] (the published splash law of
-//!   COMSALT, Kok & Renno 2009, for the swap test of the steady state).
+//!   COMSALT, Kok & Renno 2009, for the swap test of the steady state), and
+//!   by [`SplashFit`].
+//! * [`fit`]: the splash law fitted across the table's cells
+//!   ([`fit_table`]; forms from Anderson & Haff 1991, Beladjine et al. 2007,
+//!   Kok & Renno 2009, Lammel et al. 2017, Comola & Lehning 2017), with
+//!   parameter covariances and `chi^2` per degree of freedom, stored in the
+//!   table's HDF5 file (group `/fit`) and usable as a splash function.
 //!
 //! What it does not own: the DEM engine (crate `dem`), trajectories, the
 //! steady state.
@@ -42,6 +48,7 @@ mod axes;
 pub mod build;
 mod config;
 mod error;
+pub mod fit;
 mod function;
 mod hdf5io;
 mod literature;
@@ -57,6 +64,7 @@ mod table;
 pub use axes::{Axes, Bracket, ClampCounter, ClampCounts, Corners, Side, bracket};
 pub use config::{MAX_REALIZATIONS, MAX_SHIELDS, MAX_SPEED, TableConfig};
 pub use error::{Result, SplashError};
+pub use fit::{Quantity, SplashFit, fit_table};
 pub use function::SplashFunction;
 pub use hdf5io::{CELL_FORMAT, CellFile, FORMAT_VERSION, MANIFEST_FORMAT, TABLE_FORMAT};
 pub use literature::{

@@ -1,0 +1,287 @@
+//! The functional forms of the fitted splash law, each from the literature
+//! (or, where none exists, the simplest positive form, said so).
+//!
+//! A form maps parameters `p` and an impact condition `(V, alpha, tau*)`
+//! (`V` in `sqrt(g D)`, `alpha` in degrees below horizontal) to the value of
+//! one cell statistic. Variance forms multiply a **base**, the fitted mean
+//! law at the same condition (1, the mean, or the mean squared), so that a
+//! variance law is evaluated as `form(p, x) * base(x)`.
+
+/// One impact condition of the table: speed `V / sqrt(g D)`, angle below
+/// horizontal \[deg\], bed Shields number \[-\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Condition {
+    pub speed: f64,
+    pub angle_deg: f64,
+    pub shields: f64,
+}
+
+impl Condition {
+    fn sin_alpha(&self) -> f64 {
+        self.angle_deg.to_radians().sin()
+    }
+}
+
+/// Smallest speed scale the rebound-probability form accepts \[sqrt(g D)\]
+/// (keeps `exp(-(V - V_c)/V_r)` finite while the fit explores).
+const MIN_SPEED_SCALE: f64 = 1e-6;
+
+/// A functional form (module docs). The names are stored in the HDF5 `fit`
+/// group (`form` attribute) and must stay stable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Form {
+    /// `P_reb = P_inf (1 - exp(-(V - V_c) / V_r))` for `V > V_c`, else 0;
+    /// parameters `[P_inf, V_r, V_c]`. Anderson & Haff (1991), Acta Mech.
+    /// Suppl. 1, `P_reb = P_inf (1 - exp(-gamma V))` (`V_r = 1 / gamma`), with
+    /// an onset speed `V_c` below which no impactor rebounds (our addition:
+    /// the DEM's rebound probability vanishes below a few `sqrt(g D)`,
+    /// docs/splash-validation.md; `V_c = 0` is Anderson & Haff's law).
+    AndersonHaffOnset,
+    /// `e = a - b sin(alpha)`; parameters `[a, b]`. Beladjine, Ammi, Oger &
+    /// Valance (2007), Phys. Rev. E 75, 061305 (their fit: `a = 0.87`,
+    /// `b = 0.72`).
+    BeladjineRestitution,
+    /// `sin(theta_re) = (c - d sin alpha) / (a - b sin alpha)`, `theta_re` in
+    /// degrees above horizontal (the ratio limited to `[-1, 1]`);
+    /// parameters `[c, d]`, with `a`, `b` those of the fitted
+    /// [`Form::BeladjineRestitution`]. Beladjine et al. (2007): mean vertical
+    /// restitution `e_z = c / sin(alpha) - d` (their fit `c = 0.30`,
+    /// `d = 0.15`) and `sin(theta_re) = e_z sin(alpha) / e`.
+    BeladjineReboundAngle { a: f64, b: f64 },
+    /// `N = a (V - V_0)^+ (1 + c sin alpha) (1 + k tau*)`; parameters
+    /// `[a, V_0, c, k]`. Linear in the impact speed as in Kok & Renno (2009,
+    /// J. Geophys. Res. 114, D17204, after Rice et al. 1995), with the onset
+    /// of Lammel et al. (2017, Phys. Rev. E 95, 052904) and Comola & Lehning
+    /// (2017, Geophys. Res. Lett. 44), `N = n_0 (V / V_0 - 1)` for `V > V_0`
+    /// (`n_0 = a V_0`); an angle factor linear in `sin alpha` (Beladjine et
+    /// al. 2007 find more ejecta at steeper impacts) and a Shields factor
+    /// linear in `tau*` (the seed paper, Mishima et al., finds more ejecta
+    /// on a sheared bed; as in [`crate::SyntheticSplash`]).
+    LinearOnsetEjecta,
+    /// `v_ej = v_0 V^p`; parameters `[v_0, p]`. A power law in the impact
+    /// speed: `p = 0` is the ejection speed independent of the impact speed
+    /// of Kok & Renno (2009) (mean `(1 - alpha_R) / (2.5 a) sqrt(g D)`) and
+    /// of Beladjine et al. (2007)'s weak dependence; `p > 0` the growth
+    /// Ammi et al. (2009, Granular Matter 11) report at higher speeds.
+    PowerLaw,
+    /// A constant `[c]` (a mean: Kok & Renno (2009)'s ejection angle, an
+    /// exponential law of mean 50 deg independent of the impact; a variance:
+    /// no published form, the simplest one).
+    Constant,
+    /// `var = phi * mean`; parameter `[phi]`: a count whose variance is
+    /// proportional to its mean (quasi-Poisson; `phi = 1` is the Poisson
+    /// number of ejecta of Kok & Renno (2009) and of the seed paper's
+    /// histograms).
+    ProportionalToMean,
+    /// `var = k * mean^2`; parameter `[k]`: a constant coefficient of
+    /// variation `sqrt(k)`, as for the log-normal ejection speeds of
+    /// Beladjine et al. (2007) and Ho et al. (2012, Phys. Rev. E 85).
+    ProportionalToMeanSquared,
+}
+
+/// What a form's value is multiplied by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Base {
+    /// Nothing (the form is the law).
+    One,
+    /// The fitted mean law at the condition.
+    Mean,
+    /// Its square.
+    MeanSquared,
+}
+
+impl Form {
+    /// Stable name (HDF5 attribute `form`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Form::AndersonHaffOnset => "anderson_haff_onset",
+            Form::BeladjineRestitution => "beladjine_restitution",
+            Form::BeladjineReboundAngle { .. } => "beladjine_rebound_angle",
+            Form::LinearOnsetEjecta => "linear_onset_ejecta",
+            Form::PowerLaw => "power_law",
+            Form::Constant => "constant",
+            Form::ProportionalToMean => "proportional_to_mean",
+            Form::ProportionalToMeanSquared => "proportional_to_mean_squared",
+        }
+    }
+
+    /// The formula, for printing and the HDF5 attribute `formula`.
+    pub fn formula(&self) -> &'static str {
+        match self {
+            Form::AndersonHaffOnset => "P_inf (1 - exp(-(V - V_c) / V_r)) for V > V_c, else 0",
+            Form::BeladjineRestitution => "a - b sin(alpha)",
+            Form::BeladjineReboundAngle { .. } => {
+                "asin((c - d sin alpha) / (a - b sin alpha)) [deg], a, b of restitution_mean"
+            }
+            Form::LinearOnsetEjecta => "a max(V - V_0, 0) (1 + c sin alpha) (1 + k tau*)",
+            Form::PowerLaw => "v_0 V^p",
+            Form::Constant => "c",
+            Form::ProportionalToMean => "phi * mean",
+            Form::ProportionalToMeanSquared => "k * mean^2",
+        }
+    }
+
+    /// The source of the form (HDF5 attribute `citation`).
+    pub fn citation(&self) -> &'static str {
+        match self {
+            Form::AndersonHaffOnset => {
+                "Anderson & Haff (1991), Acta Mech. Suppl. 1; onset speed V_c added"
+            }
+            Form::BeladjineRestitution | Form::BeladjineReboundAngle { .. } => {
+                "Beladjine, Ammi, Oger & Valance (2007), Phys. Rev. E 75, 061305"
+            }
+            Form::LinearOnsetEjecta => {
+                "Kok & Renno (2009), JGR 114, D17204 (linear in V); onset as Lammel et al. (2017), PRE 95, 052904, and Comola & Lehning (2017), GRL 44"
+            }
+            Form::PowerLaw => {
+                "Kok & Renno (2009) and Beladjine et al. (2007): p = 0 (independent of V)"
+            }
+            Form::Constant => "Kok & Renno (2009) for the ejection angle; a variance: none",
+            Form::ProportionalToMean => "quasi-Poisson count (Kok & Renno 2009: Poisson)",
+            Form::ProportionalToMeanSquared => {
+                "constant coefficient of variation (log-normal speeds, Beladjine et al. 2007)"
+            }
+        }
+    }
+
+    /// Parameter names, in order.
+    pub fn parameter_names(&self) -> &'static [&'static str] {
+        match self {
+            Form::AndersonHaffOnset => &["P_inf", "V_r", "V_c"],
+            Form::BeladjineRestitution => &["a", "b"],
+            Form::BeladjineReboundAngle { .. } => &["c", "d"],
+            Form::LinearOnsetEjecta => &["a", "V_0", "c", "k"],
+            Form::PowerLaw => &["v_0", "p"],
+            Form::Constant => &["c"],
+            Form::ProportionalToMean => &["phi"],
+            Form::ProportionalToMeanSquared => &["k"],
+        }
+    }
+
+    /// Number of parameters.
+    pub fn len(&self) -> usize {
+        self.parameter_names().len()
+    }
+
+    /// Never empty (clippy's `len` companion).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// What the value is multiplied by.
+    pub fn base(&self) -> Base {
+        match self {
+            Form::ProportionalToMean => Base::Mean,
+            Form::ProportionalToMeanSquared => Base::MeanSquared,
+            _ => Base::One,
+        }
+    }
+
+    /// The form's value at `x` for parameters `p` (`p.len() == self.len()`),
+    /// before the base.
+    pub fn value(&self, p: &[f64], x: &Condition) -> f64 {
+        debug_assert_eq!(p.len(), self.len());
+        match *self {
+            Form::AndersonHaffOnset => {
+                let (p_inf, v_r, v_c) = (p[0], p[1].abs().max(MIN_SPEED_SCALE), p[2]);
+                if x.speed > v_c {
+                    p_inf * (1.0 - (-(x.speed - v_c) / v_r).exp())
+                } else {
+                    0.0
+                }
+            }
+            Form::BeladjineRestitution => p[0] - p[1] * x.sin_alpha(),
+            Form::BeladjineReboundAngle { a, b } => {
+                let s = x.sin_alpha();
+                ((p[0] - p[1] * s) / (a - b * s))
+                    .clamp(-1.0, 1.0)
+                    .asin()
+                    .to_degrees()
+            }
+            Form::LinearOnsetEjecta => {
+                p[0] * (x.speed - p[1]).max(0.0)
+                    * (1.0 + p[2] * x.sin_alpha())
+                    * (1.0 + p[3] * x.shields)
+            }
+            Form::PowerLaw => p[0] * x.speed.max(0.0).powf(p[1]),
+            Form::Constant | Form::ProportionalToMean | Form::ProportionalToMeanSquared => p[0],
+        }
+    }
+
+    /// The form of `name` (as [`Self::name`] gives it); the rebound-angle
+    /// form takes `restitution`, the `[a, b]` of the restitution law.
+    pub fn from_name(name: &str, restitution: Option<[f64; 2]>) -> Option<Form> {
+        Some(match name {
+            "anderson_haff_onset" => Form::AndersonHaffOnset,
+            "beladjine_restitution" => Form::BeladjineRestitution,
+            "beladjine_rebound_angle" => {
+                let [a, b] = restitution?;
+                Form::BeladjineReboundAngle { a, b }
+            }
+            "linear_onset_ejecta" => Form::LinearOnsetEjecta,
+            "power_law" => Form::PowerLaw,
+            "constant" => Form::Constant,
+            "proportional_to_mean" => Form::ProportionalToMean,
+            "proportional_to_mean_squared" => Form::ProportionalToMeanSquared,
+            _ => return None,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(speed: f64, angle_deg: f64, shields: f64) -> Condition {
+        Condition {
+            speed,
+            angle_deg,
+            shields,
+        }
+    }
+
+    /// Hand-computed values of each form.
+    #[test]
+    fn forms_have_their_hand_values() {
+        // P_inf 0.9, V_r 4, V_c 2 at V = 6: 0.9 (1 - e^-1) = 0.568908
+        let p = Form::AndersonHaffOnset.value(&[0.9, 4.0, 2.0], &at(6.0, 10.0, 0.0));
+        assert!((p - 0.568_908).abs() < 1e-6, "{p}");
+        assert_eq!(
+            Form::AndersonHaffOnset.value(&[0.9, 4.0, 2.0], &at(1.0, 10.0, 0.0)),
+            0.0
+        );
+        // Beladjine at 10 deg: e = 0.744973, theta_re = 21.577 deg (measured.rs)
+        let e = Form::BeladjineRestitution.value(&[0.87, 0.72], &at(26.0, 10.0, 0.0));
+        assert!((e - crate::measured::beladjine2007_restitution(10.0)).abs() < 1e-12);
+        let th = Form::BeladjineReboundAngle { a: 0.87, b: 0.72 }
+            .value(&[0.30, 0.15], &at(26.0, 10.0, 0.0));
+        assert!((th - crate::measured::beladjine2007_rebound_angle(10.0)).abs() < 1e-9);
+        // N = 0.05 (30 - 10) (1 + 0.5 sin 30) (1 + 10 0.02) = 1 * 1.25 * 1.2 = 1.5
+        let n = Form::LinearOnsetEjecta.value(&[0.05, 10.0, 0.5, 10.0], &at(30.0, 30.0, 0.02));
+        assert!((n - 1.5).abs() < 1e-12, "{n}");
+        assert_eq!(
+            Form::LinearOnsetEjecta.value(&[0.05, 10.0, 0.5, 10.0], &at(5.0, 30.0, 0.02)),
+            0.0
+        );
+        // 2 * 16^0.25 = 4
+        assert!((Form::PowerLaw.value(&[2.0, 0.25], &at(16.0, 0.0, 0.0)) - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for f in [
+            Form::AndersonHaffOnset,
+            Form::BeladjineRestitution,
+            Form::BeladjineReboundAngle { a: 0.8, b: 0.5 },
+            Form::LinearOnsetEjecta,
+            Form::PowerLaw,
+            Form::Constant,
+            Form::ProportionalToMean,
+            Form::ProportionalToMeanSquared,
+        ] {
+            assert_eq!(Form::from_name(f.name(), Some([0.8, 0.5])), Some(f));
+        }
+        assert_eq!(Form::from_name("beladjine_rebound_angle", None), None);
+        assert_eq!(Form::from_name("spline", None), None);
+    }
+}

@@ -1,0 +1,384 @@
+//! The fitted splash law (`splash::fit`): recovery of known laws from cells
+//! drawn by an independent sampler, the fit of the shipped table, draws
+//! against moments, the HDF5 round trip and bad input.
+
+mod common;
+
+use std::path::Path;
+
+use aeolian_core::rng;
+use rand::RngExt;
+use rand_distr::{Distribution, LogNormal, Normal, Poisson};
+use splash::fit::forms::Condition;
+use splash::{
+    Axes, CellStats, ImpactRecord, Quantity, SplashFit, SplashFunction, SplashTable, fit_table,
+};
+
+/// The laws the synthetic cells are drawn from, written out here by hand
+/// (not through `splash::fit::forms`), with their true parameters.
+struct Truth;
+
+impl Truth {
+    const P: [f64; 3] = [0.9, 4.0, 1.5]; // P_inf, V_r, V_c
+    const E: [f64; 2] = [0.85, 0.45]; // a, b (e > 4 sd above 0 at every angle)
+    const E_SD: f64 = 0.1;
+    const TH: [f64; 2] = [0.3, 0.1]; // c, d
+    const TH_SD: f64 = 12.0;
+    const N: [f64; 4] = [0.04, 5.0, 0.5, 10.0]; // a, V_0, c, k
+    const V: [f64; 2] = [3.0, 0.2]; // v_0, p
+    const V_CV2: f64 = 0.25;
+    const A: f64 = 60.0;
+    const A_SD: f64 = 20.0;
+
+    fn p(v: f64) -> f64 {
+        let [pi, vr, vc] = Self::P;
+        if v > vc {
+            pi * (1.0 - (-(v - vc) / vr).exp())
+        } else {
+            0.0
+        }
+    }
+    fn e(s: f64) -> f64 {
+        Self::E[0] - Self::E[1] * s
+    }
+    fn theta(s: f64) -> f64 {
+        ((Self::TH[0] - Self::TH[1] * s) / Self::e(s))
+            .asin()
+            .to_degrees()
+    }
+    fn n(v: f64, s: f64, t: f64) -> f64 {
+        let [a, v0, c, k] = Self::N;
+        a * (v - v0).max(0.0) * (1.0 + c * s) * (1.0 + k * t)
+    }
+    fn v_ej(v: f64) -> f64 {
+        Self::V[0] * v.powf(Self::V[1])
+    }
+
+    /// One impact at `(v, alpha, tau*)`.
+    fn impact(v: f64, alpha: f64, t: f64, r: &mut impl rand::Rng) -> ImpactRecord {
+        let s = alpha.to_radians().sin();
+        let at = |speed: f64, deg: f64| {
+            let a = deg.to_radians();
+            [speed * a.cos(), speed * a.sin()]
+        };
+        let rebound = (r.random::<f64>() < Self::p(v)).then(|| {
+            let e = Normal::new(Self::e(s), Self::E_SD).unwrap().sample(r);
+            let th = Normal::new(Self::theta(s), Self::TH_SD).unwrap().sample(r);
+            at(e * v, th)
+        });
+        let mean = Self::n(v, s, t);
+        let k = if mean > 0.0 {
+            Poisson::new(mean).unwrap().sample(r) as usize
+        } else {
+            0
+        };
+        let m = Self::v_ej(v);
+        let s2 = (1.0 + Self::V_CV2).ln();
+        let ln = LogNormal::new(m.ln() - 0.5 * s2, s2.sqrt()).unwrap();
+        let ejecta = (0..k)
+            .map(|_| {
+                let sp = ln.sample(r);
+                at(sp, Normal::new(Self::A, Self::A_SD).unwrap().sample(r))
+            })
+            .collect();
+        ImpactRecord { rebound, ejecta }
+    }
+}
+
+fn synthetic_cells(axes: &Axes, per_cell: usize, seed: u64) -> SplashTable {
+    let records: Vec<Vec<ImpactRecord>> = (0..axes.len())
+        .map(|c| {
+            let (v, a, t) = axes.node(c);
+            (0..per_cell)
+                .map(|k| Truth::impact(v, a, t, &mut rng::stream(seed, &[c as u64, k as u64])))
+                .collect()
+        })
+        .collect();
+    SplashTable::from_records(
+        axes.clone(),
+        &records,
+        common::provenance("2026-01-01T00:00:00Z"),
+    )
+    .unwrap()
+}
+
+fn wide_axes() -> Axes {
+    Axes::new(
+        vec![2.0, 4.0, 7.0, 12.0, 20.0, 35.0, 60.0],
+        vec![8.0, 15.0, 30.0, 50.0, 70.0],
+        vec![0.0, 0.02, 0.04],
+    )
+}
+
+/// Every free parameter within 4 standard errors of its true value, and
+/// `chi^2 / dof` within [0.6, 1.5] for every law (about 3 standard
+/// deviations of `chi^2 / dof` at the ~30-100 degrees of freedom here).
+#[test]
+fn fit_recovers_known_laws_from_independent_synthetic_cells() {
+    let table = synthetic_cells(&wide_axes(), 200, 7);
+    let fit = fit_table(&table).unwrap();
+    let truth: [(Quantity, Vec<f64>); 11] = [
+        (Quantity::ReboundProbability, Truth::P.to_vec()),
+        (Quantity::RestitutionMean, Truth::E.to_vec()),
+        (Quantity::RestitutionVar, vec![Truth::E_SD.powi(2)]),
+        (Quantity::ReboundAngleMean, Truth::TH.to_vec()),
+        (Quantity::ReboundAngleVar, vec![Truth::TH_SD.powi(2)]),
+        (Quantity::EjectaMean, Truth::N.to_vec()),
+        (Quantity::EjectaVar, vec![1.0]),
+        (Quantity::EjectionSpeedMean, Truth::V.to_vec()),
+        (Quantity::EjectionSpeedVar, vec![Truth::V_CV2]),
+        (Quantity::EjectionAngleMean, vec![Truth::A]),
+        (Quantity::EjectionAngleVar, vec![Truth::A_SD.powi(2)]),
+    ];
+    for (q, want) in truth {
+        let law = fit.law(q);
+        let err = law.errors();
+        for (i, w) in want.iter().enumerate() {
+            assert!(law.free[i], "{} parameter {i} fixed", q.name());
+            let pull = (law.params[i] - w) / err[i];
+            assert!(
+                pull.abs() < 4.0,
+                "{} {}: fitted {} +- {}, true {w} (pull {pull:.2})",
+                q.name(),
+                law.form.parameter_names()[i],
+                law.params[i],
+                err[i]
+            );
+        }
+        assert!(
+            (0.6..1.5).contains(&law.chi2_per_dof),
+            "{}: chi2/dof {} over {} dof",
+            q.name(),
+            law.chi2_per_dof,
+            law.dof
+        );
+    }
+}
+
+/// A grid with one Shields number and one angle cannot determine the
+/// Shields and angle factors: they are fixed at 0 (not fitted), and said so.
+#[test]
+fn parameters_the_grid_cannot_determine_are_fixed() {
+    let axes = Axes::new(
+        vec![2.0, 4.0, 7.0, 12.0, 20.0, 35.0, 60.0],
+        vec![15.0],
+        vec![0.0],
+    );
+    let fit = fit_table(&synthetic_cells(&axes, 200, 3)).unwrap();
+    let n = fit.law(Quantity::EjectaMean);
+    assert_eq!(n.free, vec![true, true, false, false]);
+    assert_eq!((n.params[2], n.params[3]), (0.0, 0.0));
+    assert_eq!(n.errors()[3], 0.0);
+    assert!(!fit.law(Quantity::RestitutionMean).free[1]);
+}
+
+/// Draws from the fitted law reproduce its moments (40 000 draws, within 5
+/// standard errors; variances within 10 %).
+#[test]
+fn draws_match_the_fitted_moments() {
+    let fit = fit_table(&synthetic_cells(&wide_axes(), 60, 5)).unwrap();
+    let (v, a, t) = (30.0, 12.0, 0.02);
+    let m = fit.moments(v, a, t);
+    let mut r = rng::stream(9, &[1]);
+    let n = 40_000;
+    let recs: Vec<_> = (0..n).map(|_| fit.draw(v, a, t, &mut r)).collect();
+    let st = CellStats::from_records(&recs, v);
+    let close = |name: &str, got: f64, want: f64, var: f64, count: u64| {
+        let se = (var / count as f64).sqrt();
+        assert!(
+            (got - want).abs() < 5.0 * se,
+            "{name}: {got} vs {want} (se {se})"
+        );
+    };
+    let p = m.rebound_probability;
+    close("P_reb", st.rebound_probability, p, p * (1.0 - p), n);
+    close(
+        "e",
+        st.restitution_mean,
+        m.restitution_mean,
+        m.restitution_var,
+        st.n_rebounds,
+    );
+    close(
+        "theta",
+        st.rebound_angle_mean,
+        m.rebound_angle_mean,
+        m.rebound_angle_var,
+        st.n_rebounds,
+    );
+    close("N", st.ejecta_mean, m.ejecta_mean, m.ejecta_var, n);
+    close(
+        "v_ej",
+        st.ejection_speed_mean,
+        m.ejection_speed_mean,
+        m.ejection_speed_var,
+        st.n_ejecta,
+    );
+    close(
+        "theta_ej",
+        st.ejection_angle_mean,
+        m.ejection_angle_mean,
+        m.ejection_angle_var,
+        st.n_ejecta,
+    );
+    for (name, got, want) in [
+        ("e var", st.restitution_var, m.restitution_var),
+        ("theta var", st.rebound_angle_var, m.rebound_angle_var),
+        ("N var", st.ejecta_var, m.ejecta_var),
+        ("v_ej var", st.ejection_speed_var, m.ejection_speed_var),
+        ("theta_ej var", st.ejection_angle_var, m.ejection_angle_var),
+    ] {
+        assert!((got / want - 1.0).abs() < 0.1, "{name}: {got} vs {want}");
+    }
+    // the same stream gives the same draws
+    let mut r2 = rng::stream(9, &[1]);
+    assert_eq!(fit.draw(v, a, t, &mut r2), recs[0]);
+}
+
+fn shipped_path() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/splash_table.h5")
+}
+
+/// The shipped table's cells are reproduced by the fitted law: `chi^2 / dof`
+/// below [`MAX_CHI2_PER_DOF`] for every quantity, and the laws are physical:
+/// the rebound probability rises with `V` to below 1, the restitution falls
+/// with the impact angle, the number of ejecta rises with `V`. No parameter
+/// value is hard-coded (the table will be rebuilt on a larger grid).
+#[test]
+fn fit_of_the_shipped_table_reproduces_its_cells() {
+    const MAX_CHI2_PER_DOF: f64 = 3.0;
+    let table = SplashTable::read_hdf5(&shipped_path()).unwrap();
+    let fit = fit_table(&table).unwrap();
+    for law in fit.laws() {
+        println!(
+            "{:22} chi2/dof {:.2} ({} dof, {} cells, {} skipped) {:?} +- {:?}",
+            law.quantity.name(),
+            law.chi2_per_dof,
+            law.dof,
+            law.cells_used,
+            law.cells_skipped,
+            law.params,
+            law.errors()
+        );
+        assert!(
+            law.chi2_per_dof < MAX_CHI2_PER_DOF,
+            "{}: chi2/dof {}",
+            law.quantity.name(),
+            law.chi2_per_dof
+        );
+    }
+    let ax = table.axes();
+    let (vmin, vmax) = (ax.speeds[0], *ax.speeds.last().unwrap());
+    let (amin, amax) = (ax.angles[0], *ax.angles.last().unwrap());
+    let at = |speed, angle_deg| Condition {
+        speed,
+        angle_deg,
+        shields: ax.shields[0],
+    };
+    let p = |v| fit.value(Quantity::ReboundProbability, &at(v, amin));
+    let steps: Vec<f64> = (0..=20)
+        .map(|k| vmin + (vmax - vmin) * k as f64 / 20.0)
+        .collect();
+    assert!(
+        steps.windows(2).all(|w| p(w[1]) >= p(w[0])),
+        "P_reb not rising with V"
+    );
+    assert!(
+        p(vmax) > p(vmin) && p(vmax) < 1.0,
+        "P_reb {} .. {}",
+        p(vmin),
+        p(vmax)
+    );
+    let e = |a| fit.value(Quantity::RestitutionMean, &at(20.0, a));
+    assert!(
+        e(amax) < e(amin),
+        "e({amax}) = {} >= e({amin}) = {}",
+        e(amax),
+        e(amin)
+    );
+    let n = |v| fit.value(Quantity::EjectaMean, &at(v, amin));
+    assert!(
+        n(vmax) > n(vmin) && n(vmax) > 0.0,
+        "N_ej {} .. {}",
+        n(vmin),
+        n(vmax)
+    );
+}
+
+/// The fit written with the table reads back equal; the table part is
+/// unchanged; a table without a fit reads as "no fit" and `load` says how
+/// to make one.
+#[test]
+fn fit_round_trips_through_the_table_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = synthetic_cells(&wide_axes(), 20, 2);
+    let fit = fit_table(&table).unwrap();
+    let with = dir.path().join("with.h5");
+    let without = dir.path().join("without.h5");
+    table.write_hdf5_with_fit(&with, Some(&fit)).unwrap();
+    table.write_hdf5(&without).unwrap();
+    assert_eq!(SplashFit::read_hdf5(&with).unwrap(), Some(fit.clone()));
+    assert_eq!(SplashTable::read_hdf5(&with).unwrap(), table);
+    assert_eq!(SplashFit::read_hdf5(&without).unwrap(), None);
+    let e = SplashFit::load(&without).unwrap_err().to_string();
+    assert!(
+        e.contains("run `aeolian table fit") && e.contains("without.h5"),
+        "{e}"
+    );
+    // the same fit gives the same bytes
+    let again = dir.path().join("again.h5");
+    table
+        .write_hdf5_with_fit(&again, Some(&fit_table(&table).unwrap()))
+        .unwrap();
+    assert_eq!(
+        std::fs::read(&with).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
+    // and a table without a fit is the file of write_hdf5
+    let none = dir.path().join("none.h5");
+    table.write_hdf5_with_fit(&none, None).unwrap();
+    assert_eq!(
+        std::fs::read(&none).unwrap(),
+        std::fs::read(&without).unwrap()
+    );
+}
+
+/// A NaN parameter or an unknown form in the file is refused, naming the
+/// file, the law and the parameter.
+#[test]
+fn a_corrupt_fit_group_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = synthetic_cells(&wide_axes(), 20, 2);
+    let path = dir.path().join("t.h5");
+    table
+        .write_hdf5_with_fit(&path, Some(&fit_table(&table).unwrap()))
+        .unwrap();
+    {
+        let f = hdf5::File::open_rw(&path).unwrap();
+        let ds = f.dataset("fit/restitution_mean/value").unwrap();
+        ds.write_raw(&[f64::NAN, 0.5]).unwrap();
+    }
+    let e = SplashFit::read_hdf5(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("t.h5")
+            && e.contains("fit/restitution_mean")
+            && e.contains("NaN")
+            && e.contains("parameter a"),
+        "{e}"
+    );
+    {
+        let f = hdf5::File::open_rw(&path).unwrap();
+        f.dataset("fit/restitution_mean/value")
+            .unwrap()
+            .write_raw(&[0.8, 0.5])
+            .unwrap();
+        let g = f.group("fit/ejecta_mean").unwrap();
+        g.delete_attr("form").unwrap();
+        aeolian_core::output::write_str_attr(&g, "form", "spline").unwrap();
+    }
+    let e = SplashFit::read_hdf5(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("fit/ejecta_mean") && e.contains("unknown form \"spline\""),
+        "{e}"
+    );
+}
