@@ -7,6 +7,7 @@
 
 mod commands;
 mod config;
+mod fit_plot;
 mod plot;
 mod progress;
 mod trace_io;

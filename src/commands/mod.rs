@@ -17,6 +17,7 @@ pub mod seed_figures;
 pub mod shields;
 pub mod splash_validation;
 pub mod table;
+pub mod table_fit;
 
 #[derive(Debug, Subcommand)]
 pub enum Command {

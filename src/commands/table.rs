@@ -16,6 +16,9 @@
 //!   the shards, byte for byte the one-machine build's file; a missing cell
 //!   or a cell of another build is refused and named.
 //! * `aeolian table status STORE...`: which cells are done, across the stores.
+//! * `aeolian table fit --table FILE [--out FILE] [--plots DIR]`: the
+//!   splash law fitted across the table's cells, stored in its file
+//!   (`table_fit.rs`).
 //! * `aeolian table slurm --shards N [--submit] [--partition P] [--time T]
 //!   [--cpus-per-task K] [--mem M]`: the job array plus merge job
 //!   ([`splash::slurm`]; docs/cluster.md).
@@ -75,6 +78,9 @@ pub enum TableAction {
     /// Write (with --submit: submit) a Slurm job array building the table in
     /// shards, plus the merge job that depends on it.
     Slurm(SlurmArgs),
+    /// Fit the smooth splash law across the table's cells and store it in
+    /// the table file (group /fit; `steady.splash = "fit"` uses it).
+    Fit(super::table_fit::FitArgs),
 }
 
 #[derive(Debug, Clone, Args)]
@@ -316,6 +322,7 @@ pub fn run(common: &Common, args: &TableArgs) -> anyhow::Result<()> {
         Some(TableAction::Merge(a)) => merge(common, a),
         Some(TableAction::Status(a)) => status(common, a),
         Some(TableAction::Slurm(a)) => slurm(common, a),
+        Some(TableAction::Fit(a)) => super::table_fit::run(common, a),
         None => {
             let cfg = common.load_config()?;
             crate::with_dimension!(cfg.dem.dimension, build(&cfg, common, &args.build))

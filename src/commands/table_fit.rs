@@ -1,0 +1,135 @@
+//! `aeolian table fit --table FILE [--out FILE] [--plots DIR]`: fit the
+//! smooth splash law across the cells of a splash table
+//! ([`splash::fit_table`], forms and method in `splash::fit` and
+//! docs/splash-validation.md, "The fitted splash law"), print every law
+//! with its parameters, their standard errors and `chi^2/dof`, and store
+//! the fit with the table (group `/fit`, docs/hdf5.md) at `--out` (default:
+//! the table file itself, rewritten atomically). With `--plots DIR` the
+//! fitted curves beside the table's cells (with standard errors) are
+//! written there as SVG (`src/fit_plot.rs`).
+//!
+//! JSON keys: `table`, `file`, `plots` (directory or null), `laws` (one
+//! object per statistic: `quantity`, `form`, `formula`, `citation`,
+//! `parameters` (name -> value), `errors` (name -> standard error; 0 for a
+//! fixed parameter), `fixed` (names of the parameters fixed at 0 because
+//! the grid cannot determine them), `chi2_per_dof`, `dof`, `cells_used`,
+//! `cells_skipped`).
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use serde_json::{Map, json};
+
+use crate::Common;
+
+#[derive(Debug, Clone, Args)]
+pub struct FitArgs {
+    /// The splash table to fit (HDF5, docs/hdf5.md).
+    #[arg(long, default_value = "data/splash_table.h5")]
+    pub table: PathBuf,
+    /// Write plots of the fitted laws beside the table's cells to this directory.
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
+}
+
+pub fn run(common: &Common, a: &FitArgs) -> anyhow::Result<()> {
+    let out = common.out.clone().unwrap_or_else(|| a.table.clone());
+    if out.is_dir() {
+        anyhow::bail!("--out {} is a directory: give a file path", out.display());
+    }
+    if let Some(d) = &a.plots {
+        aeolian_core::output::check_output_dir(d)
+            .with_context(|| format!("--plots {}", d.display()))?;
+    }
+    let table = splash::SplashTable::read_hdf5(&a.table)
+        .with_context(|| format!("reading the splash table (--table {})", a.table.display()))?;
+    let fit = splash::fit_table(&table)
+        .with_context(|| format!("fitting the splash law to {}", a.table.display()))?;
+    table.write_hdf5_with_fit(&out, Some(&fit))?;
+    if let Some(d) = &a.plots {
+        crate::fit_plot::write_all(d, &table, &fit)?;
+    }
+    if common.json {
+        let laws: Vec<_> = fit
+            .laws()
+            .iter()
+            .map(|l| {
+                let names = l.form.parameter_names();
+                let errors = l.errors();
+                let map = |v: &[f64]| -> Map<String, serde_json::Value> {
+                    names
+                        .iter()
+                        .zip(v)
+                        .map(|(n, x)| (n.to_string(), json!(x)))
+                        .collect()
+                };
+                let fixed: Vec<&str> = names
+                    .iter()
+                    .zip(&l.free)
+                    .filter(|(_, f)| !**f)
+                    .map(|(n, _)| *n)
+                    .collect();
+                json!({
+                    "quantity": l.quantity.name(),
+                    "form": l.form.name(),
+                    "formula": l.form.formula(),
+                    "citation": l.form.citation(),
+                    "parameters": map(&l.params),
+                    "errors": map(&errors),
+                    "fixed": fixed,
+                    "chi2_per_dof": l.chi2_per_dof,
+                    "dof": l.dof,
+                    "cells_used": l.cells_used,
+                    "cells_skipped": l.cells_skipped,
+                })
+            })
+            .collect();
+        super::print_json(&json!({
+            "table": a.table.display().to_string(),
+            "file": out.display().to_string(),
+            "plots": a.plots.as_ref().map(|d| d.display().to_string()),
+            "laws": laws,
+        }));
+    } else {
+        println!(
+            "splash law fitted to {} ({} cells, {} impacts):",
+            a.table.display(),
+            table.axes().len(),
+            table.n_impacts()
+        );
+        for l in fit.laws() {
+            let errors = l.errors();
+            let params: Vec<String> = l
+                .form
+                .parameter_names()
+                .iter()
+                .enumerate()
+                .map(|(i, n)| {
+                    if l.free[i] {
+                        format!("{n} = {:.4} +- {:.4}", l.params[i], errors[i])
+                    } else {
+                        format!("{n} = 0 (fixed: not determined by the grid)")
+                    }
+                })
+                .collect();
+            println!(
+                "  {:<20} {} ({})\n  {:<20} {}; chi2/dof = {:.2} ({} dof; {} cells, {} without enough samples)",
+                l.quantity.name(),
+                l.form.formula(),
+                l.form.citation(),
+                "",
+                params.join(", "),
+                l.chi2_per_dof,
+                l.dof,
+                l.cells_used,
+                l.cells_skipped
+            );
+        }
+        println!("fit stored in {} (group /fit)", out.display());
+        if let Some(d) = &a.plots {
+            println!("plots in {}", d.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,317 @@
+//! Plots of the fitted splash law beside the table's cells (`aeolian table
+//! fit --plots DIR`): rebound probability against impact speed, restitution
+//! and rebound angle against impact angle, number of ejecta against impact
+//! speed. Cells are markers with one-standard-error bars (the errors the
+//! fit weighted them with, `splash::fit::uncertainty`), laws are lines.
+//! Kept apart from `src/plot.rs` (its own small chart with error bars).
+
+use std::path::Path;
+
+use plotters::prelude::*;
+use splash::fit::forms::Condition;
+use splash::fit::uncertainty;
+use splash::{CellStats, Quantity, SplashFit, SplashTable};
+
+/// Colours of the series (one per impact angle).
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(23, 190, 207),
+    RGBColor(0, 0, 0),
+];
+/// Points of a law's line.
+const LINE_POINTS: usize = 200;
+/// Marker radius and error-bar line width \[px\].
+const MARKER: i32 = 4;
+const ERROR_BAR_WIDTH: u32 = 1;
+
+/// One series: cells with errors `(x, y, se)` and the law's line.
+struct Series {
+    label: String,
+    colour: RGBColor,
+    cells: Vec<(f64, f64, f64)>,
+    line: Vec<(f64, f64)>,
+}
+
+fn extent(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = v
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+    if !(lo.is_finite() && hi > lo) {
+        return (0.0, 1.0);
+    }
+    (lo, hi)
+}
+
+fn chart(
+    path: &Path,
+    title: &str,
+    xl: &str,
+    yl: &str,
+    series: &[Series],
+    log_x: bool,
+) -> anyhow::Result<()> {
+    let xs = series.iter().flat_map(|s| {
+        s.cells
+            .iter()
+            .map(|c| c.0)
+            .chain(s.line.iter().map(|p| p.0))
+    });
+    let (x0, x1) = extent(xs);
+    let ys = series.iter().flat_map(|s| {
+        s.cells
+            .iter()
+            .flat_map(|c| [c.1 - c.2, c.1 + c.2])
+            .chain(s.line.iter().map(|p| p.1))
+    });
+    let (y0, y1) = extent(ys);
+    let pad = 0.05 * (y1 - y0);
+    let e = |e: DrawingAreaErrorKind<std::io::Error>| anyhow::anyhow!("{e}");
+    aeolian_core::output::write_atomically(path, |tmp| -> anyhow::Result<()> {
+        let root = SVGBackend::new(tmp, (900, 620)).into_drawing_area();
+        root.fill(&WHITE).map_err(e)?;
+        let mut b = ChartBuilder::on(&root);
+        b.caption(title, ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(80);
+        macro_rules! draw {
+            ($chart:expr) => {{
+                let mut chart = $chart;
+                chart
+                    .configure_mesh()
+                    .x_desc(xl)
+                    .y_desc(yl)
+                    .draw()
+                    .map_err(e)?;
+                for s in series {
+                    let c = s.colour;
+                    chart
+                        .draw_series(s.cells.iter().map(|&(x, y, se)| {
+                            PathElement::new(
+                                vec![(x, y - se), (x, y + se)],
+                                c.stroke_width(ERROR_BAR_WIDTH),
+                            )
+                        }))
+                        .map_err(e)?;
+                    let dots = chart
+                        .draw_series(
+                            s.cells
+                                .iter()
+                                .map(|&(x, y, _)| Circle::new((x, y), MARKER, c.filled())),
+                        )
+                        .map_err(e)?;
+                    if !s.cells.is_empty() {
+                        dots.label(s.label.clone())
+                            .legend(move |(x, y)| Circle::new((x + 10, y), MARKER, c.filled()));
+                    }
+                    let line = chart
+                        .draw_series(LineSeries::new(s.line.clone(), c.stroke_width(2)))
+                        .map_err(e)?;
+                    if s.cells.is_empty() {
+                        line.label(s.label.clone()).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                        });
+                    }
+                }
+                chart
+                    .configure_series_labels()
+                    .background_style(WHITE.mix(0.8))
+                    .border_style(BLACK)
+                    .draw()
+                    .map_err(e)?;
+            }};
+        }
+        if log_x {
+            draw!(
+                b.build_cartesian_2d((x0..x1).log_scale(), (y0 - pad)..(y1 + pad))
+                    .map_err(e)?
+            );
+        } else {
+            draw!(
+                b.build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+                    .map_err(e)?
+            );
+        }
+        root.present().map_err(e)?;
+        Ok(())
+    })
+}
+
+/// `n` points from `lo` to `hi` (geometric if `log`).
+fn grid(lo: f64, hi: f64, log: bool) -> Vec<f64> {
+    (0..LINE_POINTS)
+        .map(|k| {
+            let t = k as f64 / (LINE_POINTS - 1) as f64;
+            if log {
+                lo * (hi / lo).powf(t)
+            } else {
+                lo + (hi - lo) * t
+            }
+        })
+        .collect()
+}
+
+/// Write the four plots into `dir`.
+pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let ax = table.axes();
+    let t0 = ax.shields[0];
+    let at = |speed, angle_deg, shields| Condition {
+        speed,
+        angle_deg,
+        shields,
+    };
+    let cells_of = |j: usize| -> Vec<(f64, &CellStats)> {
+        (0..ax.speeds.len())
+            .flat_map(|i| (0..ax.shields.len()).map(move |k| (i, k)))
+            .map(|(i, k)| (ax.speeds[i], table.cell(i, j, k)))
+            .collect()
+    };
+    let (vlo, vhi) = (ax.speeds[0], *ax.speeds.last().unwrap_or(&1.0));
+    let (alo, ahi) = (ax.angles[0], *ax.angles.last().unwrap_or(&90.0));
+    let mean_error = |q: Quantity, x: &Condition, s: &CellStats| {
+        let var = fit.value(q.variance().expect("a mean"), x);
+        uncertainty::mean(var, q.count(s))
+    };
+
+    // P_reb(V): cells of every angle and Shields number, one law.
+    let mut series: Vec<Series> = (0..ax.angles.len())
+        .map(|j| Series {
+            label: format!("table, alpha = {} deg", ax.angles[j]),
+            colour: COLOURS[j % COLOURS.len()],
+            cells: cells_of(j)
+                .into_iter()
+                .map(|(v, s)| {
+                    // the error at the cell's own (adjusted) proportion
+                    let p = (s.n_rebounds as f64 + uncertainty::HALF_COUNT)
+                        / (s.n_impacts as f64 + 1.0);
+                    (
+                        v,
+                        s.rebound_probability,
+                        uncertainty::binomial(p, s.n_impacts),
+                    )
+                })
+                .collect(),
+            line: Vec::new(),
+        })
+        .collect();
+    series.push(Series {
+        label: "fit: P_inf (1 - exp(-(V - V_c)/V_r))".into(),
+        colour: COLOURS[7],
+        cells: Vec::new(),
+        line: grid(vlo, vhi, true)
+            .into_iter()
+            .map(|v| (v, fit.value(Quantity::ReboundProbability, &at(v, alo, t0))))
+            .collect(),
+    });
+    chart(
+        &dir.join("rebound_probability_vs_speed.svg"),
+        "Rebound probability: table cells and fitted law",
+        "impact speed V [sqrt(g D)]",
+        "P_reb",
+        &series,
+        true,
+    )?;
+
+    // e(alpha) and theta_re(alpha): one series per speed, one law each.
+    let by_speed =
+        |q: Quantity, title: &str, yl: &str, file: &str, law: &str| -> anyhow::Result<()> {
+            let mut series: Vec<Series> = (0..ax.speeds.len())
+                .map(|i| Series {
+                    label: format!("table, V = {}", ax.speeds[i]),
+                    colour: COLOURS[i % COLOURS.len()],
+                    cells: (0..ax.angles.len())
+                        .flat_map(|j| (0..ax.shields.len()).map(move |k| (j, k)))
+                        .filter_map(|(j, k)| {
+                            let s = table.cell(i, j, k);
+                            let x = at(ax.speeds[i], ax.angles[j], ax.shields[k]);
+                            (q.count(s) > 0).then(|| (ax.angles[j], q.of(s), mean_error(q, &x, s)))
+                        })
+                        .collect(),
+                    line: Vec::new(),
+                })
+                .filter(|s| !s.cells.is_empty())
+                .collect();
+            series.push(Series {
+                label: law.into(),
+                colour: COLOURS[7],
+                cells: Vec::new(),
+                line: grid(alo, ahi, false)
+                    .into_iter()
+                    .map(|a| (a, fit.value(q, &at(vlo, a, t0))))
+                    .collect(),
+            });
+            chart(
+                &dir.join(file),
+                title,
+                "impact angle alpha [deg]",
+                yl,
+                &series,
+                false,
+            )
+        };
+    by_speed(
+        Quantity::RestitutionMean,
+        "Restitution: table cells and fitted law",
+        "e = |v_out| / |v_in|",
+        "restitution_vs_angle.svg",
+        "fit: a - b sin(alpha)",
+    )?;
+    by_speed(
+        Quantity::ReboundAngleMean,
+        "Rebound angle: table cells and fitted law",
+        "rebound angle [deg]",
+        "rebound_angle_vs_angle.svg",
+        "fit: asin((c - d sin alpha)/(a - b sin alpha))",
+    )?;
+
+    // N_ej(V): one series and one law (at each Shields number) per angle.
+    let mut series = Vec::new();
+    for j in 0..ax.angles.len() {
+        let colour = COLOURS[j % COLOURS.len()];
+        let cells = cells_of(j)
+            .into_iter()
+            .zip((0..ax.speeds.len()).flat_map(|i| (0..ax.shields.len()).map(move |k| (i, k))))
+            .map(|((v, s), (_, k))| {
+                let x = at(v, ax.angles[j], ax.shields[k]);
+                let var = fit.value(Quantity::EjectaVar, &x).max(
+                    fit.law(Quantity::EjectaVar).params[0] * uncertainty::HALF_COUNT
+                        / s.n_impacts as f64,
+                );
+                (v, s.ejecta_mean, uncertainty::mean(var, s.n_impacts))
+            })
+            .collect();
+        series.push(Series {
+            label: format!("table, alpha = {} deg", ax.angles[j]),
+            colour,
+            cells,
+            line: Vec::new(),
+        });
+        for &t in &ax.shields {
+            series.push(Series {
+                label: format!("fit, alpha = {} deg, tau* = {t}", ax.angles[j]),
+                colour,
+                cells: Vec::new(),
+                line: grid(vlo, vhi, true)
+                    .into_iter()
+                    .map(|v| (v, fit.value(Quantity::EjectaMean, &at(v, ax.angles[j], t))))
+                    .collect(),
+            });
+        }
+    }
+    chart(
+        &dir.join("ejecta_vs_speed.svg"),
+        "Number of ejecta: table cells and fitted law",
+        "impact speed V [sqrt(g D)]",
+        "N_ej per impact",
+        &series,
+        true,
+    )
+}
