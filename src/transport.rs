@@ -74,7 +74,7 @@ pub fn splash_function(
     allow_mismatch: bool,
 ) -> anyhow::Result<Box<dyn splash::SplashFunction>> {
     let mut sc: SteadyConfig = cfg.steady.clone();
-    if sc.splash == steady::SplashSource::Table {
+    if sc.splash.reads_table() {
         let p = resolve_table(&sc.table);
         if !p.exists() {
             anyhow::bail!(

@@ -112,3 +112,20 @@ fn a_missing_or_foreign_table_is_refused_by_name() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("text.h5"));
 }
+
+/// `aeolian run` with `steady.splash = "fit"` on a table without a fit stops
+/// before any work and says what to run.
+#[test]
+fn run_on_a_table_without_a_fit_says_to_fit_it_first() {
+    let o = aeolian()
+        .args(["run", "--set", "steady.splash=fit", "--set"])
+        .arg(format!("steady.table={}", shipped().display()))
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("splash_table.h5") && err.contains("aeolian table fit"),
+        "{err}"
+    );
+}

@@ -309,6 +309,7 @@ pub fn plot_transport(
         steady::SplashSource::Table => "this model (DEM splash table + trajectories)",
         steady::SplashSource::Synthetic => "this model with the illustrative synthetic splash",
         steady::SplashSource::Literature => "this model with the Kok & Renno 2009 splash law",
+        steady::SplashSource::Fit => "this model with the splash law fitted to the DEM table",
     };
     let mut curves = vec![
         Curve::markers(

@@ -17,6 +17,10 @@ pub enum SplashSource {
     /// The published splash law of COMSALT, `splash::KokRenno2009` (Kok &
     /// Renno 2009): the swap test of the driver without the DEM.
     Literature,
+    /// The smooth law fitted across the cells of the table at
+    /// `steady.table` (`splash::SplashFit`, stored in the table file by
+    /// `aeolian table fit`).
+    Fit,
 }
 
 impl SplashSource {
@@ -27,7 +31,13 @@ impl SplashSource {
             SplashSource::Table => format!("table:{table}"),
             SplashSource::Synthetic => "synthetic:illustrative".into(),
             SplashSource::Literature => "literature:Kok & Renno 2009 (COMSALT)".into(),
+            SplashSource::Fit => format!("fit:{table}"),
         }
+    }
+
+    /// Does this source read the table file `steady.table`?
+    pub fn reads_table(self) -> bool {
+        matches!(self, SplashSource::Table | SplashSource::Fit)
     }
 }
 
@@ -36,9 +46,10 @@ impl SplashSource {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SteadyConfig {
-    /// Splash function: `table` (default), `synthetic` or `literature`.
+    /// Splash function: `table` (default), `synthetic`, `literature` or `fit`.
     pub splash: SplashSource,
-    /// Path of the splash table (HDF5, docs/hdf5.md), used with `splash = "table"`.
+    /// Path of the splash table (HDF5, docs/hdf5.md), used with `splash =
+    /// "table"` and (its fitted law) `splash = "fit"`.
     pub table: String,
     /// If set, every splash query uses this Shields number instead of the
     /// bed's `tau*_b` (the frozen-`tau*` comparison of MODEL.md §3).
@@ -127,7 +138,7 @@ impl Default for SteadyConfig {
 impl SteadyConfig {
     /// Validate every field; errors name the field (`steady.<key>`).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        if self.splash == SplashSource::Table && self.table.trim().is_empty() {
+        if self.splash.reads_table() && self.table.trim().is_empty() {
             return Err(ConfigError::new(
                 "steady.table",
                 "\"\"",
@@ -214,6 +225,15 @@ mod tests {
     use super::*;
 
     #[test]
+    fn every_source_names_itself() {
+        assert_eq!(SplashSource::Fit.describe("t.h5"), "fit:t.h5");
+        assert_eq!(SplashSource::Table.describe("t.h5"), "table:t.h5");
+        let c: SteadyConfig = toml::from_str("splash = \"fit\"").unwrap();
+        assert_eq!(c.splash, SplashSource::Fit);
+        assert!(SplashSource::Fit.reads_table() && !SplashSource::Literature.reads_table());
+    }
+
+    #[test]
     fn default_is_valid() {
         SteadyConfig::default().validate().unwrap();
     }
@@ -293,5 +313,13 @@ mod tests {
         }
         .validate()
         .unwrap();
+        assert_eq!(
+            field(SteadyConfig {
+                table: String::new(),
+                splash: SplashSource::Fit,
+                ..d()
+            }),
+            "steady.table"
+        );
     }
 }

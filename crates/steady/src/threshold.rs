@@ -9,7 +9,7 @@
 
 use aeolian_core::Physics;
 use serde::Serialize;
-use splash::{KokRenno2009, SplashFunction, SplashTable, SyntheticSplash};
+use splash::{KokRenno2009, SplashFit, SplashFunction, SplashTable, SyntheticSplash};
 
 use crate::config::{SplashSource, SteadyConfig};
 use crate::driver::Problem;
@@ -207,8 +207,9 @@ pub fn read_table(config: &SteadyConfig) -> Result<SplashTable, SteadyError> {
 }
 
 /// The splash function `steady.splash` selects: the table read from
-/// `steady.table`, the illustrative synthetic laws, or the published law of
-/// Kok & Renno (2009).
+/// `steady.table`, the illustrative synthetic laws, the published law of
+/// Kok & Renno (2009), or the law fitted to the table at `steady.table`
+/// (an error saying to run `aeolian table fit` if the file has none).
 pub fn load_splash(
     config: &SteadyConfig,
     physics: &Physics,
@@ -217,6 +218,7 @@ pub fn load_splash(
         SplashSource::Table => Box::new(read_table(config)?),
         SplashSource::Synthetic => Box::new(SyntheticSplash::illustrative(physics)),
         SplashSource::Literature => Box::new(KokRenno2009::new(physics)),
+        SplashSource::Fit => Box::new(SplashFit::load(std::path::Path::new(&config.table))?),
     })
 }
 
