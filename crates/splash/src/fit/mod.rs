@@ -134,6 +134,13 @@ impl Quantity {
         })
     }
 
+    /// For a mean, the quantity of its variance.
+    pub fn variance(self) -> Option<Quantity> {
+        QUANTITIES
+            .into_iter()
+            .find(|v| v.mean_of_variance() == Some(self))
+    }
+
     /// The quantity of `name` ([`Self::name`]).
     pub fn from_name(name: &str) -> Option<Quantity> {
         QUANTITIES.into_iter().find(|q| q.name() == name)
