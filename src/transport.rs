@@ -236,6 +236,10 @@ pub fn transport(
                 "{} (first {k} impacts per cell)",
                 problem.steady.splash.describe(&problem.steady.table)
             ),
+            (steady::SplashSource::Fit, k) if k > 0 => format!(
+                "{} (refitted to the first {k} impacts per cell)",
+                problem.steady.splash.describe(&problem.steady.table)
+            ),
             (s, _) => s.describe(&problem.steady.table),
         },
         splash_spread: None,

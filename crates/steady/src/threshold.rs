@@ -209,7 +209,8 @@ pub fn read_table(config: &SteadyConfig) -> Result<SplashTable, SteadyError> {
 /// The splash function `steady.splash` selects: the table read from
 /// `steady.table`, the illustrative synthetic laws, the published law of
 /// Kok & Renno (2009), or the law fitted to the table at `steady.table`
-/// (an error saying to run `aeolian table fit` if the file has none).
+/// (an error saying to run `aeolian table fit` if the file has none; with
+/// `steady.table_impacts > 0` the cut table is fitted afresh instead).
 pub fn load_splash(
     config: &SteadyConfig,
     physics: &Physics,
@@ -218,7 +219,12 @@ pub fn load_splash(
         SplashSource::Table => Box::new(read_table(config)?),
         SplashSource::Synthetic => Box::new(SyntheticSplash::illustrative(physics)),
         SplashSource::Literature => Box::new(KokRenno2009::new(physics)),
-        SplashSource::Fit => Box::new(SplashFit::load(std::path::Path::new(&config.table))?),
+        // The stored fit is that of the whole table; cut to its first
+        // `table_impacts` impacts per cell, the table is fitted afresh.
+        SplashSource::Fit => Box::new(match config.table_impacts {
+            0 => SplashFit::load(std::path::Path::new(&config.table))?,
+            _ => splash::fit_table(&read_table(config)?)?,
+        }),
     })
 }
 

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use aeolian_core::Physics;
-use splash::{SplashTable, fit_table};
+use splash::{SplashFunction, SplashTable, fit_table};
 use steady::{Outcome, Problem, SplashSource, SteadyConfig, load_splash};
 use trajectory::TrajectoryConfig;
 
@@ -75,4 +75,22 @@ fn a_table_without_a_fit_is_refused_with_the_command_to_run() {
         e.contains("splash_table.h5") && e.contains("aeolian table fit"),
         "{e}"
     );
+}
+
+/// With `steady.table_impacts` the fit is made afresh on the cut table
+/// (the stored fit belongs to the whole table): no fit group is needed, and
+/// the law differs from the whole table's.
+#[test]
+fn a_cut_table_is_fitted_afresh() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/splash_table.h5");
+    let cfg = SteadyConfig {
+        splash: SplashSource::Fit,
+        table: path.display().to_string(),
+        table_impacts: 4,
+        ..SteadyConfig::default()
+    };
+    let f = load_splash(&cfg, &Physics::default()).unwrap();
+    let whole = fit_table(&shipped()).unwrap();
+    let x = (20.0, 12.0, 0.0);
+    assert_ne!(f.moments(x.0, x.1, x.2), whole.moments(x.0, x.1, x.2));
 }
