@@ -119,6 +119,71 @@ impl CellStats {
     }
 }
 
+impl CellStats {
+    /// How far the means of these statistics (e.g. of many draws of a
+    /// splash function at one condition) are from the expectations `m`, in
+    /// standard errors `sqrt(var / count)` with the variances of `m`:
+    /// `(name, z)` for the rebound probability, restitution, rebound angle,
+    /// number of ejecta, ejection speed and ejection angle. The check that
+    /// a sampler's draws have its moments.
+    pub fn z_scores(&self, m: &Moments) -> [(&'static str, f64); 6] {
+        let z =
+            |got: f64, want: f64, var: f64, count: u64| (got - want) / (var / count as f64).sqrt();
+        let p = m.rebound_probability;
+        [
+            (
+                "rebound_probability",
+                z(self.rebound_probability, p, p * (1.0 - p), self.n_impacts),
+            ),
+            (
+                "restitution_mean",
+                z(
+                    self.restitution_mean,
+                    m.restitution_mean,
+                    m.restitution_var,
+                    self.n_rebounds,
+                ),
+            ),
+            (
+                "rebound_angle_mean",
+                z(
+                    self.rebound_angle_mean,
+                    m.rebound_angle_mean,
+                    m.rebound_angle_var,
+                    self.n_rebounds,
+                ),
+            ),
+            (
+                "ejecta_mean",
+                z(
+                    self.ejecta_mean,
+                    m.ejecta_mean,
+                    m.ejecta_var,
+                    self.n_impacts,
+                ),
+            ),
+            (
+                "ejection_speed_mean",
+                z(
+                    self.ejection_speed_mean,
+                    m.ejection_speed_mean,
+                    m.ejection_speed_var,
+                    self.n_ejecta,
+                ),
+            ),
+            (
+                "ejection_angle_mean",
+                z(
+                    self.ejection_angle_mean,
+                    m.ejection_angle_mean,
+                    m.ejection_angle_var,
+                    self.n_ejecta,
+                ),
+            ),
+        ]
+    }
+}
+
 /// The moments of a splash function at one impact condition, in the units of
 /// [`CellStats`] (speeds in `sqrt(g D)`, angles in degrees above horizontal).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -244,44 +244,12 @@ mod tests {
         let recs: Vec<_> = (0..n).map(|_| s.draw(v, a, t, &mut rng)).collect();
         let st = CellStats::from_records(&recs, v);
         let m = s.moments(v, a, t);
-        let close = |name: &str, got: f64, want: f64, var: f64, count: f64| {
-            let se = (var / count).sqrt();
+        for (name, z) in st.z_scores(&m) {
             assert!(
-                (got - want).abs() < 5.0 * se,
-                "{name}: {got} vs {want} (se {se})"
+                z.abs() < 5.0,
+                "{name}: {z} standard errors from the moments"
             );
-        };
-        let p = m.rebound_probability;
-        close("P_reb", st.rebound_probability, p, p * (1.0 - p), n as f64);
-        close(
-            "e",
-            st.restitution_mean,
-            m.restitution_mean,
-            m.restitution_var,
-            st.n_rebounds as f64,
-        );
-        close(
-            "theta_r",
-            st.rebound_angle_mean,
-            m.rebound_angle_mean,
-            m.rebound_angle_var,
-            st.n_rebounds as f64,
-        );
-        close("N", st.ejecta_mean, m.ejecta_mean, m.ejecta_var, n as f64);
-        close(
-            "v_ej",
-            st.ejection_speed_mean,
-            m.ejection_speed_mean,
-            m.ejection_speed_var,
-            st.n_ejecta as f64,
-        );
-        close(
-            "theta_e",
-            st.ejection_angle_mean,
-            m.ejection_angle_mean,
-            m.ejection_angle_var,
-            st.n_ejecta as f64,
-        );
+        }
         // Variances within 10 % (all are well above the sample-size noise here).
         for (got, want) in [
             (st.restitution_var, m.restitution_var),

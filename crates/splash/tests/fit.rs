@@ -183,44 +183,12 @@ fn draws_match_the_fitted_moments() {
     let n = 40_000;
     let recs: Vec<_> = (0..n).map(|_| fit.draw(v, a, t, &mut r)).collect();
     let st = CellStats::from_records(&recs, v);
-    let close = |name: &str, got: f64, want: f64, var: f64, count: u64| {
-        let se = (var / count as f64).sqrt();
+    for (name, z) in st.z_scores(&m) {
         assert!(
-            (got - want).abs() < 5.0 * se,
-            "{name}: {got} vs {want} (se {se})"
+            z.abs() < 5.0,
+            "{name}: {z} standard errors from the moments"
         );
-    };
-    let p = m.rebound_probability;
-    close("P_reb", st.rebound_probability, p, p * (1.0 - p), n);
-    close(
-        "e",
-        st.restitution_mean,
-        m.restitution_mean,
-        m.restitution_var,
-        st.n_rebounds,
-    );
-    close(
-        "theta",
-        st.rebound_angle_mean,
-        m.rebound_angle_mean,
-        m.rebound_angle_var,
-        st.n_rebounds,
-    );
-    close("N", st.ejecta_mean, m.ejecta_mean, m.ejecta_var, n);
-    close(
-        "v_ej",
-        st.ejection_speed_mean,
-        m.ejection_speed_mean,
-        m.ejection_speed_var,
-        st.n_ejecta,
-    );
-    close(
-        "theta_ej",
-        st.ejection_angle_mean,
-        m.ejection_angle_mean,
-        m.ejection_angle_var,
-        st.n_ejecta,
-    );
+    }
     for (name, got, want) in [
         ("e var", st.restitution_var, m.restitution_var),
         ("theta var", st.rebound_angle_var, m.rebound_angle_var),
