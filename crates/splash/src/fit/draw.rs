@@ -50,9 +50,13 @@ struct ScaledBeta {
 impl ScaledBeta {
     fn new((lo, hi): (f64, f64), mean: f64, var: f64) -> Self {
         let width = hi - lo;
+        // (a non-finite law value, e.g. a rebound-angle ratio 0/0 far outside
+        // the fitted range, becomes the middle of the interval, never a panic)
         let m = ((mean - lo) / width).clamp(BETA_MEAN_MARGIN, 1.0 - BETA_MEAN_MARGIN);
+        let m = if m.is_finite() { m } else { 0.5 };
         let v =
             (var / (width * width)).clamp(MIN_VARIANCE, MAX_BETA_VARIANCE_FRACTION * m * (1.0 - m));
+        let v = if v.is_finite() { v } else { MIN_VARIANCE };
         Self {
             lo,
             width,
@@ -180,5 +184,30 @@ impl SplashFunction for SplashFit {
             ejection_angle_mean,
             ejection_angle_var,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scaled_beta_limits_its_moments_and_never_panics() {
+        let b = ScaledBeta::new(ANGLE_RANGE_DEG, 45.0, 100.0);
+        let (m, v) = b.moments();
+        assert!(
+            (m - 45.0).abs() < 1e-9 && (v - 100.0).abs() < 1e-9,
+            "{m} {v}"
+        );
+        // a variance beyond m (1 - m) is limited; a mean outside the interval too
+        let (_, v) = ScaledBeta::new(RESTITUTION_RANGE, 0.5, 1.0).moments();
+        assert!((v - MAX_BETA_VARIANCE_FRACTION * 0.25).abs() < 1e-12, "{v}");
+        let (m, _) = ScaledBeta::new(RESTITUTION_RANGE, -0.2, 0.01).moments();
+        assert!((m - BETA_MEAN_MARGIN).abs() < 1e-12, "{m}");
+        let nan = ScaledBeta::new(ANGLE_RANGE_DEG, f64::NAN, f64::NAN);
+        assert_eq!(nan.moments().0, 90.0);
+        let mut r = aeolian_core::rng::stream(1, &[]);
+        let x = nan.sample(&mut r);
+        assert!((0.0..=180.0).contains(&x));
     }
 }
