@@ -8,7 +8,6 @@
 mod commands;
 mod config;
 mod fit_plot;
-mod plot;
 mod progress;
 mod trace_io;
 mod transport;

@@ -16,3 +16,21 @@ pub fn bar(len: u64, unit: &str, quiet: bool) -> ProgressBar {
     }
     pb
 }
+
+/// A bar that follows a library's progress callbacks
+/// ([`splash::build::Progress`]: `start` sets the length, `stage` the
+/// message, each finished item advances it).
+pub struct Bar(pub ProgressBar);
+
+impl splash::build::Progress for Bar {
+    fn start(&self, items: usize, done: usize) {
+        self.0.set_length(items as u64);
+        self.0.set_position(done as u64);
+    }
+    fn stage(&self, what: &str) {
+        self.0.set_message(what.to_string());
+    }
+    fn cell_done(&self, _item: usize) {
+        self.0.inc(1);
+    }
+}

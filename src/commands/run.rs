@@ -38,11 +38,11 @@ use serde_json::json;
 use steady::{Problem, TransportLaw};
 
 use crate::Common;
-use crate::plot::semilog_y_chart;
-use crate::plot::{Curve, PALETTE, xy_chart};
 use crate::transport::{
     Transport, add_splash_uncertainty, converged, splash_function, transport, write_transport,
 };
+use plot::semilog_y_chart;
+use plot::{Curve, PALETTE, xy_chart};
 
 #[derive(Debug, Clone, Args)]
 pub struct RunArgs {
@@ -356,14 +356,14 @@ pub fn plot_transport(
             PALETTE[0],
         ));
     }
-    xy_chart(
+    Ok(xy_chart(
         path,
         "Transport rate versus friction velocity",
         "u* [m/s]",
         "Q [kg/m/s]",
         &curves,
         false,
-    )
+    )?)
 }
 
 /// Mass-flux profiles at up to three friction velocities with transport, on
@@ -387,7 +387,7 @@ fn plot_profiles(
     };
     let d = cfg.physics.diameter;
     let top = PROFILE_TOP_FACTOR * cfg.steady.efold_fit_max;
-    let mut curves: Vec<Curve<'_>> = vec![];
+    let mut curves: Vec<Curve> = vec![];
     for (k, s) in pick.iter().enumerate() {
         let e = &s.profiles.edges;
         let pts: Vec<(f64, f64)> = s
@@ -423,13 +423,13 @@ fn plot_profiles(
             ));
         }
     }
-    semilog_y_chart(
+    Ok(semilog_y_chart(
         path,
         "Horizontal mass flux profiles (from 1 D up)",
         "height z [m]",
         "mass flux q(z) [kg/m^2/s] (log)",
         &curves,
-    )
+    )?)
 }
 
 /// Heights plotted in profiles.svg: up to this multiple of the top of the fit range.
@@ -463,12 +463,12 @@ fn plot_bed_stress(path: &std::path::Path, tr: &Transport) -> anyhow::Result<()>
             PALETTE[1],
         ));
     }
-    xy_chart(
+    Ok(xy_chart(
         path,
         "Bed shear-stress fraction tau_f(0) / (rho_f u*^2)",
         "u* [m/s]",
         "tau_f(0) / (rho_f u*^2) [-]",
         &curves,
         false,
-    )
+    )?)
 }

@@ -14,8 +14,8 @@ use serde_json::json;
 use steady::{Problem, SteadyConfig};
 
 use crate::Common;
-use crate::plot::{Curve, PALETTE, xy_chart};
 use crate::transport::{Transport, converged, splash_function, transport, write_transport};
+use plot::{Curve, PALETTE, xy_chart};
 
 #[derive(Debug, Clone, Args)]
 pub struct ShieldsArgs {
@@ -188,7 +188,7 @@ pub fn run(common: &Common, a: &ShieldsArgs) -> anyhow::Result<()> {
         },
     )?;
     let q_svg = dir.join("transport_rate_vs_shields_model.svg");
-    let curves: Vec<Curve<'_>> = results
+    let curves: Vec<Curve> = results
         .iter()
         .enumerate()
         .map(|(k, (name, _, tr))| {
@@ -235,7 +235,7 @@ pub fn run(common: &Common, a: &ShieldsArgs) -> anyhow::Result<()> {
         ),
     ] {
         let path = dir.join(file);
-        let curves: Vec<Curve<'_>> = a
+        let curves: Vec<Curve> = a
             .speeds
             .iter()
             .enumerate()

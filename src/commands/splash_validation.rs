@@ -24,7 +24,7 @@ use serde_json::{Value, json};
 
 use crate::Common;
 use crate::config::Config;
-use crate::plot::{Curve, PALETTE, xy_chart};
+use plot::{Curve, PALETTE, xy_chart};
 use splash::build::{Beds, realization};
 use splash::measured;
 

@@ -1,38 +1,21 @@
-//! The SVG figures of `aeolian seed-figures` (plotters' SVG backend).
+//! The SVG figures of `aeolian seed-figures`: the composition of each
+//! figure (what is plotted against what, captions, legends), drawn with the
+//! `plot` crate.
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
-use plotters::coord::Shift;
+use plot::{Chart, Curve, Marker, PANEL, PlotError, Point, TAB10, svg};
 use plotters::prelude::*;
 
-use super::analysis::{
+use crate::analysis::{
     self, DISTURBED_DISPLACEMENT, exponential_cdf, exponential_pdf, uniform_cdf, uniform_pdf,
 };
-use super::{FIG2_PANELS, Results, figure_path};
-use crate::config::Config;
+use crate::{CellResult, FIG2_PANELS, PdfSet, Results, figure_path};
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 /// A reference PDF or CDF.
 type RealFn = fn(f64) -> f64;
 
-/// Colours of the series (the matplotlib "tab10" cycle).
-const COLORS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-];
-/// Marker size \[px\].
-const MARKER: i32 = 4;
-/// Font size of captions and labels \[px\].
-const CAPTION_FONT: u32 = 18;
-const LABEL_FONT: u32 = 14;
-/// Most points drawn per trajectory (fig. 2) or force history (fig. 3).
+/// Most points drawn per trajectory (fig. 2).
 const MAX_PATH_POINTS: usize = 40;
 /// Most points drawn per force history (fig. 3).
 const FIG3_MAX_POINTS: usize = 1200;
@@ -42,209 +25,49 @@ const FIG3_GRAINS: usize = 6;
 const FIG3_FORCE_FLOOR: f64 = 0.1;
 /// Vertices of a grain outline.
 const OUTLINE_VERTICES: usize = 14;
+/// The critical Shields number the paper reads off its fig. 1 (dashed).
+const PAPER_CRITICAL_SHIELDS: f64 = 0.03;
 /// Room above the surface in fig. 2 \[D\].
 const FIG2_ABOVE: f64 = 5.0;
+/// Font sizes of the panels \[px\].
+const CAPTION_FONT: u32 = PANEL.caption_font;
+const LABEL_FONT: u32 = match PANEL.label_font {
+    Some(f) => f,
+    None => 14,
+};
 
+/// Colour of series `i` (the tab10 cycle).
 fn color(i: usize) -> RGBColor {
-    COLORS[i % COLORS.len()]
+    TAB10[i % TAB10.len()]
 }
 
-/// A data point: colour index, marker kind.
-struct Point {
-    x: f64,
-    y: f64,
-    color: usize,
-    marker: usize,
-}
-
-/// A polyline; `color: None` is black.
-struct Line {
-    points: Vec<(f64, f64)>,
-    color: Option<usize>,
-    label: Option<String>,
-    dashed: bool,
-    width: u32,
-}
-
-impl Line {
-    fn new(points: Vec<(f64, f64)>, color: Option<usize>, label: Option<String>) -> Self {
-        Self {
-            points,
-            color,
-            label,
-            dashed: false,
-            width: 2,
-        }
-    }
-    fn dashed(mut self) -> Self {
-        self.dashed = true;
-        self
-    }
-}
-
-/// `[lo, hi]` of finite values with 8 % padding (from 0 if `from_zero`).
-fn span(vals: impl Iterator<Item = f64>, from_zero: bool) -> (f64, f64) {
-    let v: Vec<f64> = vals.filter(|v| v.is_finite()).collect();
-    let mut lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
-    let mut hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    if !lo.is_finite() {
-        return (0.0, 1.0);
-    }
-    if from_zero {
-        lo = lo.min(0.0);
-    }
-    if hi - lo < 1e-12 {
-        hi = lo + 1.0;
-    }
-    let pad = 0.08 * (hi - lo);
-    (
-        if from_zero && lo >= 0.0 {
-            0.0
-        } else {
-            lo - pad
-        },
-        hi + pad,
-    )
-}
-
-/// A scatter/line panel with a legend of the labelled lines and of the
-/// marker kinds `markers` (drawn in black).
-#[allow(clippy::too_many_arguments)]
-fn xy_panel(
-    area: &Area,
-    caption: &str,
-    xdesc: &str,
-    ydesc: &str,
-    points: &[Point],
-    lines: &[Line],
-    markers: &[(usize, String)],
-    y_from_zero: bool,
+/// A seed-figure panel (y from zero, [`PANEL`] layout) of `curves`, the
+/// scatter `points` and a legend of the marker shapes `markers`.
+fn chart<'a>(
+    caption: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    points: &'a [Point],
+    curves: &'a [Curve],
+    markers: &'a [(Marker, String)],
     legend_at: SeriesLabelPosition,
-) -> anyhow::Result<()> {
-    let xs = points
-        .iter()
-        .map(|p| p.x)
-        .chain(lines.iter().flat_map(|l| l.points.iter().map(|p| p.0)));
-    let ys = points
-        .iter()
-        .map(|p| p.y)
-        .chain(lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)));
-    let (x0, x1) = span(xs, false);
-    let (y0, y1) = span(ys, y_from_zero);
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, ("sans-serif", CAPTION_FONT))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(xdesc)
-        .y_desc(ydesc)
-        .label_style(("sans-serif", LABEL_FONT))
-        .draw()?;
-    let mut legend = false;
-    for l in lines {
-        let c = l.color.map_or(BLACK, color);
-        let style = c.stroke_width(l.width);
-        let pts: Vec<(f64, f64)> = l
-            .points
-            .iter()
-            .cloned()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .collect();
-        let anno = if l.dashed {
-            chart.draw_series(DashedLineSeries::new(pts, 6, 4, style))?
-        } else {
-            chart.draw_series(LineSeries::new(pts, style))?
-        };
-        if let Some(lab) = &l.label {
-            legend = true;
-            anno.label(lab.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        }
+) -> Chart<'a> {
+    Chart {
+        points,
+        marker_legend: markers,
+        y_from_zero: true,
+        legend_at,
+        style: PANEL,
+        ..Chart::new(caption, x_label, y_label, curves)
     }
-    // markers of kind k: circle, triangle, cross, square, hollow circle,
-    // hollow square (one draw call per concrete element type)
-    let kind = |k: usize| {
-        points
-            .iter()
-            .filter(move |p| p.marker % 6 == k && p.x.is_finite() && p.y.is_finite())
-    };
-    chart.draw_series(kind(0).map(|p| Circle::new((p.x, p.y), MARKER, color(p.color).filled())))?;
-    chart.draw_series(
-        kind(1).map(|p| TriangleMarker::new((p.x, p.y), MARKER + 1, color(p.color).filled())),
-    )?;
-    chart.draw_series(
-        kind(2).map(|p| Cross::new((p.x, p.y), MARKER, color(p.color).stroke_width(2))),
-    )?;
-    chart.draw_series(kind(3).map(|p| {
-        EmptyElement::at((p.x, p.y))
-            + Rectangle::new(
-                [(-MARKER, -MARKER), (MARKER, MARKER)],
-                color(p.color).filled(),
-            )
-    }))?;
-    chart.draw_series(
-        kind(4).map(|p| Circle::new((p.x, p.y), MARKER, color(p.color).stroke_width(2))),
-    )?;
-    chart.draw_series(kind(5).map(|p| {
-        EmptyElement::at((p.x, p.y))
-            + Rectangle::new(
-                [(-MARKER, -MARKER), (MARKER, MARKER)],
-                color(p.color).stroke_width(2),
-            )
-    }))?;
-    for (m, lab) in markers {
-        legend = true;
-        let anno = chart.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?;
-        anno.label(lab.clone());
-        match m % 6 {
-            0 | 4 => anno.legend(|(x, y)| Circle::new((x + 10, y), MARKER, BLACK.filled())),
-            1 => anno.legend(|(x, y)| TriangleMarker::new((x + 10, y), MARKER + 1, BLACK.filled())),
-            2 => anno.legend(|(x, y)| Cross::new((x + 10, y), MARKER, BLACK.stroke_width(2))),
-            _ => anno.legend(|(x, y)| {
-                Rectangle::new(
-                    [(x + 10 - MARKER, y - MARKER), (x + 10 + MARKER, y + MARKER)],
-                    BLACK.filled(),
-                )
-            }),
-        };
-    }
-    if legend {
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", LABEL_FONT))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(legend_at)
-            .draw()?;
-    }
-    Ok(())
 }
 
-/// Render an SVG of `size` with `draw`, write it atomically to `path`.
-fn svg(
-    path: &Path,
-    size: (u32, u32),
-    draw: impl FnOnce(&Area) -> anyhow::Result<()>,
-) -> anyhow::Result<()> {
-    let mut text = String::new();
-    {
-        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
-        root.fill(&WHITE)?;
-        draw(&root)?;
-        root.present()?;
-    }
-    aeolian_core::output::write_text_atomically(path, &text)
-        .with_context(|| format!("writing {}", path.display()))
-}
-
+/// Every figure beside `out` (see [`figure_path`]); the paths written.
 pub fn write_all<const D: usize>(
     out: &Path,
-    cfg: &Config,
+    p: &aeolian_core::Physics,
     r: &Results<D>,
-) -> anyhow::Result<Vec<PathBuf>> {
+) -> Result<Vec<PathBuf>, PlotError> {
     let files = [
         figure_path(out, "fig1_mobility"),
         figure_path(out, "fig2_grain_positions"),
@@ -255,8 +78,8 @@ pub fn write_all<const D: usize>(
         figure_path(out, "fig7_pdf_cdf"),
     ];
     fig1::<D>(&files[0], r)?;
-    fig2::<D>(&files[1], cfg, r)?;
-    fig3::<D>(&files[2], cfg, r)?;
+    fig2::<D>(&files[1], p, r)?;
+    fig3::<D>(&files[2], p, r)?;
     fig4::<D>(&files[3], r)?;
     fig5::<D>(&files[4], r)?;
     fig6::<D>(&files[5], r)?;
@@ -264,7 +87,7 @@ pub fn write_all<const D: usize>(
     Ok(files.to_vec())
 }
 
-fn fig1<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
+fn fig1<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
     let mut lines = vec![];
     let nb = r.mob_runs.first().map_or(0, |v| v.len());
     let mut points = vec![];
@@ -278,12 +101,10 @@ fn fig1<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
         points.extend(pts.iter().map(|&(x, y)| Point {
             x,
             y,
-            color: b,
-            marker: b,
+            color: color(b),
+            marker: Marker::nth(b),
         }));
-        let mut l = Line::new(pts, Some(b), Some(format!("bed {b}")));
-        l.width = 1;
-        lines.push(l);
+        lines.push(Curve::line(format!("bed {b}"), pts, color(b)).width(1));
     }
     let pts: Vec<(f64, f64)> = r
         .mob_shields
@@ -291,7 +112,7 @@ fn fig1<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
         .cloned()
         .zip(r.mob_mean.iter().cloned())
         .collect();
-    lines.push(Line::new(pts, None, Some("mean over beds".into())));
+    lines.push(Curve::line("mean over beds", pts, BLACK));
     let pmax = r.mob_mean.iter().cloned().fold(0.0, f64::max).max(
         r.mob_runs
             .iter()
@@ -301,17 +122,18 @@ fn fig1<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
     );
     let top = if pmax > 0.0 { pmax } else { 1e-3 };
     if let Some(c) = r.critical {
-        lines.push(Line::new(
+        lines.push(Curve::line(
+            format!("critical tau* = {c} (first P > 0)"),
             vec![(c, 0.0), (c, top)],
-            Some(3),
-            Some(format!("critical tau* = {c} (first P > 0)")),
+            color(3),
         ));
     }
+    let pc = PAPER_CRITICAL_SHIELDS;
     lines.push(
-        Line::new(
-            vec![(0.03, 0.0), (0.03, top)],
-            Some(7),
-            Some("paper: ~0.03".into()),
+        Curve::line(
+            format!("paper: ~{pc}"),
+            vec![(pc, 0.0), (pc, top)],
+            color(7),
         )
         .dashed(),
     );
@@ -320,20 +142,22 @@ fn fig1<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
     } else {
         "P [1/(sqrt(D/g) D^2)]"
     };
+    let caption = format!(
+        "Fig. 1: mobility probability ({} grains, {} D, {D}D)",
+        r.grains, r.width
+    );
     svg(path, (760, 500), |root| {
-        xy_panel(
+        plot::panel(
             root,
-            &format!(
-                "Fig. 1: mobility probability ({} grains, {} D, {D}D)",
-                r.grains, r.width
+            &chart(
+                &caption,
+                "Shields number tau*",
+                unit,
+                &points,
+                &lines,
+                &[],
+                SeriesLabelPosition::UpperLeft,
             ),
-            "Shields number tau*",
-            unit,
-            &points,
-            &lines,
-            &[],
-            true,
-            SeriesLabelPosition::UpperLeft,
         )
     })
 }
@@ -370,8 +194,11 @@ fn clipped(pts: &[(f64, f64)], x0: f64, x1: f64, z0: f64, z1: f64) -> Vec<Vec<(f
     out
 }
 
-fn fig2<const D: usize>(path: &Path, cfg: &Config, r: &Results<D>) -> anyhow::Result<()> {
-    let p = &cfg.physics;
+fn fig2<const D: usize>(
+    path: &Path,
+    p: &aeolian_core::Physics,
+    r: &Results<D>,
+) -> Result<(), PlotError> {
     let d = p.diameter;
     let half = 0.5 * r.width + 0.6;
     let top = r.beds.iter().map(|b| b.surface / d).fold(0.0, f64::max) + FIG2_ABOVE;
@@ -442,9 +269,9 @@ fn fig2<const D: usize>(path: &Path, cfg: &Config, r: &Results<D>) -> anyhow::Re
                 let (c, w) = if i == imp {
                     (BLACK, 2)
                 } else if ejected.contains(&i) {
-                    (COLORS[3], 2)
+                    (color(3), 2)
                 } else {
-                    (COLORS[0], 1)
+                    (color(0), 1)
                 };
                 if i < imp {
                     let grey = if bed.fixed[i] {
@@ -509,8 +336,11 @@ fn runs(pts: &[Option<(f64, f64)>]) -> Vec<Vec<(f64, f64)>> {
     out
 }
 
-fn fig3<const D: usize>(file: &Path, cfg: &Config, r: &Results<D>) -> anyhow::Result<()> {
-    let p = &cfg.physics;
+fn fig3<const D: usize>(
+    file: &Path,
+    p: &aeolian_core::Physics,
+    r: &Results<D>,
+) -> Result<(), PlotError> {
     let Some(ft) = &r.forces else {
         return svg(file, (400, 100), |_| Ok(()));
     };
@@ -650,7 +480,7 @@ fn fig3<const D: usize>(file: &Path, cfg: &Config, r: &Results<D>) -> anyhow::Re
 fn grid_points<const D: usize>(
     r: &Results<D>,
     x: &dyn Fn(usize, usize, usize) -> f64,
-    f: &dyn Fn(&super::CellResult) -> f64,
+    f: &dyn Fn(&CellResult) -> f64,
     col: &dyn Fn(usize, usize, usize) -> usize,
     mk: &dyn Fn(usize, usize, usize) -> usize,
 ) -> Vec<Point> {
@@ -662,8 +492,8 @@ fn grid_points<const D: usize>(
                 out.push(Point {
                     x: x(a, v, s),
                     y: f(&r.cells[g.cell(a, v, s)]),
-                    color: col(a, v, s),
-                    marker: mk(a, v, s),
+                    color: color(col(a, v, s)),
+                    marker: Marker::nth(mk(a, v, s)),
                 });
             }
         }
@@ -672,198 +502,183 @@ fn grid_points<const D: usize>(
 }
 
 /// Lines over `s` (tau*) per speed `v`, averaged over angles.
-fn lines_vs_shields<const D: usize>(
-    r: &Results<D>,
-    f: &dyn Fn(&super::CellResult) -> f64,
-) -> Vec<Line> {
+fn lines_vs_shields<const D: usize>(r: &Results<D>, f: &dyn Fn(&CellResult) -> f64) -> Vec<Curve> {
     let g = &r.grid;
     (0..g.speeds.len())
         .map(|v| {
             let pts = (0..g.shields.len())
-                .map(|s| {
-                    let m = super::finite_mean(
-                        (0..g.angles.len()).map(|a| f(&r.cells[g.cell(a, v, s)])),
-                    );
-                    (g.shields[s], m)
-                })
+                .map(|s| (g.shields[s], r.mean_over_angles(v, s, f)))
                 .collect();
-            Line::new(
+            Curve::line(
+                format!("V = {} u* (mean over alpha)", g.speeds[v]),
                 pts,
-                Some(v),
-                Some(format!("V = {} u* (mean over alpha)", g.speeds[v])),
+                color(v),
             )
         })
         .collect()
 }
 
 /// Lines over the speed per angle `a`, averaged over tau*.
-fn lines_vs_speed<const D: usize>(
-    r: &Results<D>,
-    f: &dyn Fn(&super::CellResult) -> f64,
-) -> Vec<Line> {
+fn lines_vs_speed<const D: usize>(r: &Results<D>, f: &dyn Fn(&CellResult) -> f64) -> Vec<Curve> {
     let g = &r.grid;
     (0..g.angles.len())
         .map(|a| {
             let pts = (0..g.speeds.len())
-                .map(|v| {
-                    let m = super::finite_mean(
-                        (0..g.shields.len()).map(|s| f(&r.cells[g.cell(a, v, s)])),
-                    );
-                    (g.speeds[v], m)
-                })
+                .map(|v| (g.speeds[v], r.mean_over_shields(a, v, f)))
                 .collect();
-            Line::new(
+            Curve::line(
+                format!("alpha = {} deg (mean over tau*)", g.angles[a]),
                 pts,
-                Some(a),
-                Some(format!("alpha = {} deg (mean over tau*)", g.angles[a])),
+                color(a),
             )
         })
         .collect()
 }
 
-fn angle_markers<const D: usize>(r: &Results<D>) -> Vec<(usize, String)> {
+fn angle_markers<const D: usize>(r: &Results<D>) -> Vec<(Marker, String)> {
     (0..r.grid.angles.len())
-        .map(|a| (a, format!("alpha = {} deg", r.grid.angles[a])))
+        .map(|a| (Marker::nth(a), format!("alpha = {} deg", r.grid.angles[a])))
         .collect()
 }
 
-fn shields_markers<const D: usize>(r: &Results<D>) -> Vec<(usize, String)> {
+fn shields_markers<const D: usize>(r: &Results<D>) -> Vec<(Marker, String)> {
     (0..r.grid.shields.len())
-        .map(|s| (s, format!("tau* = {}", r.grid.shields[s])))
+        .map(|s| (Marker::nth(s), format!("tau* = {}", r.grid.shields[s])))
         .collect()
 }
 
-fn fig4<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
+fn fig4<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
     let g = &r.grid;
-    let f = |c: &super::CellResult| c.stats.ejecta_mean;
+    let f = |c: &CellResult| c.stats.ejecta_mean;
     let pts = grid_points(r, &|_, _, s| g.shields[s], &f, &|_, v, _| v, &|a, _, _| a);
     let lines = lines_vs_shields(r, &f);
     svg(path, (820, 560), |root| {
-        xy_panel(
+        plot::panel(
             root,
-            &format!(
-                "Fig. 4: ejecta per impact ({} grains; {}-{} impacts per condition)",
-                r.grains,
-                r.cells.iter().map(|c| c.records.len()).min().unwrap_or(0),
-                r.cells.iter().map(|c| c.records.len()).max().unwrap_or(0)
+            &chart(
+                &format!(
+                    "Fig. 4: ejecta per impact ({} grains; {}-{} impacts per condition)",
+                    r.grains,
+                    r.cells.iter().map(|c| c.records.len()).min().unwrap_or(0),
+                    r.cells.iter().map(|c| c.records.len()).max().unwrap_or(0)
+                ),
+                "Shields number tau*",
+                "N_ej (mean per impact)",
+                &pts,
+                &lines,
+                &angle_markers(r),
+                SeriesLabelPosition::UpperLeft,
             ),
-            "Shields number tau*",
-            "N_ej (mean per impact)",
-            &pts,
-            &lines,
-            &angle_markers(r),
-            true,
-            SeriesLabelPosition::UpperLeft,
         )
     })
 }
 
-fn fig5<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
+fn fig5<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
     let g = &r.grid;
-    let mean_u = |c: &super::CellResult| c.speed_mean_u();
-    let var_u = |c: &super::CellResult| c.speed_var_u();
-    let mean_gd = |c: &super::CellResult| c.stats.ejection_speed_mean;
+    let mean_u = |c: &CellResult| c.speed_mean_u();
+    let var_u = |c: &CellResult| c.speed_var_u();
+    let mean_gd = |c: &CellResult| c.stats.ejection_speed_mean;
     svg(path, (1650, 560), |root| {
         let p = root.split_evenly((1, 3));
-        xy_panel(
+        plot::panel(
             &p[0],
-            "Fig. 5(a): mean ejection speed V_m",
-            "Shields number tau*",
-            "V_m / u*",
-            &grid_points(
-                r,
-                &|_, _, s| g.shields[s],
-                &mean_u,
-                &|_, v, _| v,
-                &|a, _, _| a,
+            &chart(
+                "Fig. 5(a): mean ejection speed V_m",
+                "Shields number tau*",
+                "V_m / u*",
+                &grid_points(
+                    r,
+                    &|_, _, s| g.shields[s],
+                    &mean_u,
+                    &|_, v, _| v,
+                    &|a, _, _| a,
+                ),
+                &lines_vs_shields(r, &mean_u),
+                &angle_markers(r),
+                SeriesLabelPosition::UpperLeft,
             ),
-            &lines_vs_shields(r, &mean_u),
-            &angle_markers(r),
-            true,
-            SeriesLabelPosition::UpperLeft,
         )?;
-        xy_panel(
+        plot::panel(
             &p[1],
-            "Fig. 5(b): ejection speed variance",
-            "impact speed V / u*",
-            "Sigma_V^2 / u*^2",
-            &grid_points(
-                r,
-                &|_, v, _| g.speeds[v],
-                &var_u,
-                &|a, _, _| a,
-                &|_, _, s| s,
+            &chart(
+                "Fig. 5(b): ejection speed variance",
+                "impact speed V / u*",
+                "Sigma_V^2 / u*^2",
+                &grid_points(
+                    r,
+                    &|_, v, _| g.speeds[v],
+                    &var_u,
+                    &|a, _, _| a,
+                    &|_, _, s| s,
+                ),
+                &lines_vs_speed(r, &var_u),
+                &shields_markers(r),
+                SeriesLabelPosition::UpperLeft,
             ),
-            &lines_vs_speed(r, &var_u),
-            &shields_markers(r),
-            true,
-            SeriesLabelPosition::UpperLeft,
         )?;
-        xy_panel(
+        plot::panel(
             &p[2],
-            "(c) V_m in sqrt(gD) (no 1/sqrt(tau*) of the u* unit)",
-            "Shields number tau*",
-            "V_m / sqrt(g D)",
-            &grid_points(
-                r,
-                &|_, _, s| g.shields[s],
-                &mean_gd,
-                &|_, v, _| v,
-                &|a, _, _| a,
+            &chart(
+                "(c) V_m in sqrt(gD) (no 1/sqrt(tau*) of the u* unit)",
+                "Shields number tau*",
+                "V_m / sqrt(g D)",
+                &grid_points(
+                    r,
+                    &|_, _, s| g.shields[s],
+                    &mean_gd,
+                    &|_, v, _| v,
+                    &|a, _, _| a,
+                ),
+                &lines_vs_shields(r, &mean_gd),
+                &angle_markers(r),
+                SeriesLabelPosition::UpperLeft,
             ),
-            &lines_vs_shields(r, &mean_gd),
-            &angle_markers(r),
-            true,
-            SeriesLabelPosition::UpperLeft,
         )
     })
 }
 
-fn fig6<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
+fn fig6<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
     let g = &r.grid;
-    let mean = |c: &super::CellResult| c.stats.ejection_angle_mean;
-    let var = |c: &super::CellResult| c.stats.ejection_angle_var;
+    let mean = |c: &CellResult| c.stats.ejection_angle_mean;
+    let var = |c: &CellResult| c.stats.ejection_angle_var;
     // (a) beta_m against alpha, one line per V (mean over tau*)
-    let lines_a: Vec<Line> = (0..g.speeds.len())
+    let lines_a: Vec<Curve> = (0..g.speeds.len())
         .map(|v| {
             let pts = (0..g.angles.len())
-                .map(|a| {
-                    let m = super::finite_mean(
-                        (0..g.shields.len()).map(|s| mean(&r.cells[g.cell(a, v, s)])),
-                    );
-                    (g.angles[a], m)
-                })
+                .map(|a| (g.angles[a], r.mean_over_shields(a, v, &mean)))
                 .collect();
-            Line::new(
+            Curve::line(
+                format!("V = {} u* (mean over tau*)", g.speeds[v]),
                 pts,
-                Some(v),
-                Some(format!("V = {} u* (mean over tau*)", g.speeds[v])),
+                color(v),
             )
         })
         .collect();
     svg(path, (1250, 560), |root| {
         let p = root.split_evenly((1, 2));
-        xy_panel(
+        plot::panel(
             &p[0],
-            "Fig. 6(a): mean ejection angle beta_m",
-            "impact angle alpha [deg]",
-            "beta_m [deg above horizontal]",
-            &grid_points(r, &|a, _, _| g.angles[a], &mean, &|_, v, _| v, &|_, _, s| s),
-            &lines_a,
-            &shields_markers(r),
-            true,
-            SeriesLabelPosition::UpperLeft,
+            &chart(
+                "Fig. 6(a): mean ejection angle beta_m",
+                "impact angle alpha [deg]",
+                "beta_m [deg above horizontal]",
+                &grid_points(r, &|a, _, _| g.angles[a], &mean, &|_, v, _| v, &|_, _, s| s),
+                &lines_a,
+                &shields_markers(r),
+                SeriesLabelPosition::UpperLeft,
+            ),
         )?;
-        xy_panel(
+        plot::panel(
             &p[1],
-            "Fig. 6(b): ejection angle variance",
-            "impact speed V / u*",
-            "Sigma_beta^2 [deg^2]",
-            &grid_points(r, &|_, v, _| g.speeds[v], &var, &|a, _, _| a, &|_, _, s| s),
-            &lines_vs_speed(r, &var),
-            &shields_markers(r),
-            true,
-            SeriesLabelPosition::UpperLeft,
+            &chart(
+                "Fig. 6(b): ejection angle variance",
+                "impact speed V / u*",
+                "Sigma_beta^2 [deg^2]",
+                &grid_points(r, &|_, v, _| g.speeds[v], &var, &|a, _, _| a, &|_, _, s| s),
+                &lines_vs_speed(r, &var),
+                &shields_markers(r),
+                SeriesLabelPosition::UpperLeft,
+            ),
         )
     })
 }
@@ -889,12 +704,12 @@ fn curve(f: RealFn, lo: f64, hi: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn fig7<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
+fn fig7<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
     /// Ranges and bins of the standardised variables.
     const SPEED_RANGE: (f64, f64) = (-1.5, 4.5);
     const ANGLE_RANGE: (f64, f64) = (-3.0, 3.0);
     const BINS: usize = 24;
-    let label = |s: &super::PdfSet| {
+    let label = |s: &PdfSet| {
         format!(
             "tau* = {} ({} ejecta, {})",
             s.shields,
@@ -906,45 +721,45 @@ fn fig7<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
             }
         )
     };
-    let hist_lines = |speed: bool| -> Vec<Line> {
+    let hist_lines = |speed: bool| -> Vec<Curve> {
         let (lo, hi) = if speed { SPEED_RANGE } else { ANGLE_RANGE };
         let mut ls = vec![];
         for (k, s) in r.pdfs.iter().enumerate() {
             let x = if speed { &s.speed } else { &s.angle_samples };
             let (c, dens) = analysis::histogram(x, lo, hi, BINS);
-            ls.push(Line::new(
+            ls.push(Curve::line(
+                label(s),
                 c.into_iter().zip(dens).collect(),
-                Some(k),
-                Some(label(s)),
+                color(k),
             ));
         }
         ls
     };
-    let refs = |pdf: bool, lo: f64, hi: f64| -> Vec<Line> {
+    let refs = |pdf: bool, lo: f64, hi: f64| -> Vec<Curve> {
         let (e, u): (RealFn, RealFn) = if pdf {
             (exponential_pdf, uniform_pdf)
         } else {
             (exponential_cdf, uniform_cdf)
         };
         vec![
-            Line::new(curve(e, lo, hi), None, Some("exponential".into())).dashed(),
-            Line::new(curve(u, lo, hi), Some(7), Some("uniform".into())).dashed(),
+            Curve::line("exponential", curve(e, lo, hi), BLACK).dashed(),
+            Curve::line("uniform", curve(u, lo, hi), color(7)).dashed(),
         ]
     };
-    let cdf_lines = |speed: bool| -> Vec<Line> {
+    let cdf_lines = |speed: bool| -> Vec<Curve> {
         r.pdfs
             .iter()
             .enumerate()
             .map(|(k, s)| {
                 let x = if speed { &s.speed } else { &s.angle_samples };
-                Line::new(ecdf(x), Some(k), Some(label(s)))
+                Curve::line(label(s), ecdf(x), color(k))
             })
             .collect()
     };
     let a = r.pdfs.first().map_or(f64::NAN, |s| s.angle);
     svg(path, (1200, 900), |root| {
         let p = root.split_evenly((2, 2));
-        let ks = |s: &super::PdfSet, speed: bool| {
+        let ks = |s: &PdfSet, speed: bool| {
             if speed {
                 format!(
                     "KS exp {:.2}, unif {:.2}",
@@ -987,20 +802,21 @@ fn fig7<const D: usize>(path: &Path, r: &Results<D>) -> anyhow::Result<()> {
             } else {
                 format!("{kind}: {}", ks_all(speed))
             };
-            xy_panel(
+            plot::panel(
                 &p[k],
-                &caption,
-                var,
-                kind,
-                &[],
-                &lines,
-                &[],
-                true,
-                if pdf {
-                    SeriesLabelPosition::UpperRight
-                } else {
-                    SeriesLabelPosition::UpperLeft
-                },
+                &chart(
+                    &caption,
+                    var,
+                    kind,
+                    &[],
+                    &lines,
+                    &[],
+                    if pdf {
+                        SeriesLabelPosition::UpperRight
+                    } else {
+                        SeriesLabelPosition::UpperLeft
+                    },
+                ),
             )?;
         }
         Ok(())

@@ -5,8 +5,9 @@ use std::path::Path;
 
 use aeolian_core::output::{write_atomically, write_str_attr};
 
-use super::{FIG2_PANELS, Results};
-use crate::config::Config;
+use aeolian_core::output::Provenance;
+
+use crate::{FIG2_PANELS, Inputs, Results};
 
 fn attr_f64(loc: &hdf5::Location, name: &str, v: f64) -> hdf5::Result<()> {
     loc.new_attr::<f64>().create(name)?.write_scalar(&v)
@@ -47,20 +48,22 @@ pub const SEED_FIGURES_FORMAT: &str = "aeolian seed figures";
 /// Version of its layout (docs/seed-reproduction.md).
 pub const SEED_FIGURES_FORMAT_VERSION: u32 = 1;
 
+/// Write `r` (computed on `cfg` in `seconds`) with provenance `prov` to
+/// `path`, atomically.
 pub fn write<const D: usize>(
     path: &Path,
-    cfg: &Config,
+    cfg: &Inputs<'_>,
+    prov: &Provenance,
     r: &Results<D>,
     seconds: f64,
 ) -> anyhow::Result<()> {
-    let prov = crate::provenance(cfg);
-    let p = &cfg.physics;
+    let p = cfg.physics;
     write_atomically(path, |tmp| -> anyhow::Result<()> {
         let f = aeolian_core::h5::create(
             tmp,
             SEED_FIGURES_FORMAT,
             SEED_FIGURES_FORMAT_VERSION,
-            Some(&prov),
+            Some(prov),
         )?;
         attr_u64(&f, "dimension", D as u64)?;
         attr_f64(&f, "critical_shields", r.critical.unwrap_or(f64::NAN))?;
@@ -114,7 +117,7 @@ pub fn write<const D: usize>(
             .collect();
         ds_f64(&gr, "u_star", &ur, "sqrt(g D)")?;
         let shape = [g.angles.len(), g.speeds.len(), g.shields.len()];
-        let field = |name: &str, units: &str, v: &dyn Fn(&super::CellResult) -> f64| {
+        let field = |name: &str, units: &str, v: &dyn Fn(&crate::CellResult) -> f64| {
             let data: Vec<f64> = r.cells.iter().map(v).collect();
             ds_nd(&gr, name, &shape, &data, units)
         };
