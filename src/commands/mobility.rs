@@ -160,56 +160,46 @@ fn write_hdf5<const D: usize>(path: &Path, cfg: &Config, s: &Sweep) -> anyhow::R
 
 /// `P(tau*)` as an SVG line plot with the critical Shields number marked.
 fn write_svg<const D: usize>(path: &Path, s: &Sweep) -> anyhow::Result<()> {
-    use plotters::prelude::*;
-    let svg = {
-        let mut text = String::new();
-        {
-            let root = SVGBackend::with_string(&mut text, PLOT_SIZE).into_drawing_area();
-            root.fill(&WHITE)?;
-            let smax = s.shields.iter().cloned().fold(0.0, f64::max).max(1e-3);
-            let pmax = s.probability.iter().cloned().fold(0.0, f64::max);
-            let ptop = if pmax > 0.0 { 1.1 * pmax } else { 1.0 };
-            let ylabel = if D == 2 {
-                "P [1/(sqrt(D/g) D)]"
-            } else {
-                "P [1/(sqrt(D/g) D^2)]"
-            };
-            let mut chart = ChartBuilder::on(&root)
-                .caption(format!("Bed mobility ({D}D)"), ("sans-serif", 22))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
-                .build_cartesian_2d(0.0..1.05 * smax, 0.0..ptop)?;
-            chart
-                .configure_mesh()
-                .x_desc("Shields number tau*")
-                .y_desc(ylabel)
-                .draw()?;
-            let pts: Vec<(f64, f64)> = s
-                .shields
-                .iter()
-                .cloned()
-                .zip(s.probability.iter().cloned())
-                .collect();
-            chart.draw_series(LineSeries::new(pts.clone(), &BLUE))?;
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, BLUE.filled())))?;
-            if let Some(c) = s.critical {
-                chart
-                    .draw_series(LineSeries::new(vec![(c, 0.0), (c, ptop)], &RED))?
-                    .label(format!("critical tau* = {c}"))
-                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(BLACK)
-                    .draw()?;
-            }
-            root.present()?;
-        }
-        text
+    use plot::{BED, Chart, Curve};
+    use plotters::prelude::{BLUE, RED, SeriesLabelPosition};
+    let smax = s.shields.iter().cloned().fold(0.0, f64::max).max(1e-3);
+    let pmax = s.probability.iter().cloned().fold(0.0, f64::max);
+    let ptop = if pmax > 0.0 { 1.1 * pmax } else { 1.0 };
+    let ylabel = if D == 2 {
+        "P [1/(sqrt(D/g) D)]"
+    } else {
+        "P [1/(sqrt(D/g) D^2)]"
     };
-    aeolian_core::output::write_text_atomically(path, &svg)
-        .with_context(|| format!("writing {}", path.display()))
+    let pts: Vec<(f64, f64)> = s
+        .shields
+        .iter()
+        .cloned()
+        .zip(s.probability.iter().cloned())
+        .collect();
+    let unlabelled = |c: Curve| Curve { label: None, ..c };
+    let mut curves = vec![
+        unlabelled(Curve::line("", pts.clone(), BLUE).width(1)),
+        unlabelled(Curve::markers("", pts, BLUE)),
+    ];
+    if let Some(c) = s.critical {
+        curves.push(
+            Curve::line(
+                format!("critical tau* = {c}"),
+                vec![(c, 0.0), (c, ptop)],
+                RED,
+            )
+            .width(1),
+        );
+    }
+    let caption = format!("Bed mobility ({D}D)");
+    let chart = Chart {
+        x_range: Some((0.0, 1.05 * smax)),
+        y_range: Some((0.0, ptop)),
+        legend_at: SeriesLabelPosition::MiddleRight,
+        style: BED,
+        ..Chart::new(&caption, "Shields number tau*", ylabel, &curves)
+    };
+    Ok(plot::svg(path, PLOT_SIZE, |root| plot::panel(root, &chart))?)
 }
 
 fn go<const D: usize>(cfg: &Config, common: &Common) -> anyhow::Result<()> {

@@ -120,22 +120,6 @@ pub struct SlurmArgs {
 
 const DEFAULT_OUT: &str = "out/splash_table.h5";
 
-/// The progress bar as build progress.
-struct Bar(indicatif::ProgressBar);
-
-impl splash::build::Progress for Bar {
-    fn start(&self, cells: usize, done: usize) {
-        self.0.set_length(cells as u64);
-        self.0.set_position(done as u64);
-    }
-    fn stage(&self, what: &str) {
-        self.0.set_message(what.to_string());
-    }
-    fn cell_done(&self, _cell: usize) {
-        self.0.inc(1);
-    }
-}
-
 fn build<const D: usize>(cfg: &Config, common: &Common, a: &BuildArgs) -> anyhow::Result<()> {
     let t = std::time::Instant::now();
     let out = common.out_or(DEFAULT_OUT);
@@ -158,7 +142,7 @@ fn build<const D: usize>(cfg: &Config, common: &Common, a: &BuildArgs) -> anyhow
         seed: cfg.seed,
         provenance: &provenance,
     };
-    let bar = Bar(crate::progress::bar(0, "cells", common.json));
+    let bar = crate::progress::Bar(crate::progress::bar(0, "cells", common.json));
     let r = splash::build::build::<D>(&inputs, &plan, &bar)?;
     bar.0.finish_and_clear();
     let secs = t.elapsed().as_secs_f64();

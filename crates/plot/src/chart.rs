@@ -159,6 +159,9 @@ pub struct Chart<'a> {
     pub y_scale: Scale,
     /// A linear y axis starts at 0 (when the data are `>= 0`).
     pub y_from_zero: bool,
+    /// Fixed axis ranges instead of the data's.
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
     pub legend_at: SeriesLabelPosition,
     pub style: Style,
 }
@@ -176,6 +179,8 @@ impl<'a> Chart<'a> {
             x_scale: Scale::Linear,
             y_scale: Scale::Linear,
             y_from_zero: false,
+            x_range: None,
+            y_range: None,
             legend_at: SeriesLabelPosition::UpperLeft,
             style: PAGE,
         }
@@ -220,13 +225,15 @@ impl<'a> Chart<'a> {
 
     fn axis(
         &self,
-        scale: Scale,
+        (scale, fixed): (Scale, Option<(f64, f64)>),
         name: &'static str,
         vals: Vec<f64>,
         pad: f64,
         from_zero: bool,
     ) -> Result<(f64, f64), PlotError> {
-        if scale.is_log() {
+        if let Some(r) = fixed {
+            Ok(r)
+        } else if scale.is_log() {
             range::logarithmic(vals).ok_or(PlotError::NoPositive { axis: name })
         } else {
             Ok(range::linear(vals, pad, from_zero))
@@ -248,14 +255,14 @@ pub fn panel(area: &Area, chart: &Chart<'_>) -> Result<(), PlotError> {
     };
     let st = &chart.style;
     let (x0, x1) = chart.axis(
-        chart.x_scale,
+        (chart.x_scale, chart.x_range),
         "x",
         all().map(|p| p.0).collect(),
         st.x_pad,
         false,
     )?;
     let (y0, y1) = chart.axis(
-        chart.y_scale,
+        (chart.y_scale, chart.y_range),
         "y",
         all().map(|p| p.1).collect(),
         st.y_pad,

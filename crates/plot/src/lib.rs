@@ -8,9 +8,9 @@
 //!
 //! It owns the presentation, not the science:
 //!
-//! * [`style`]: the palettes, the marker shapes and the two layouts
-//!   ([`PAGE`]: one chart per file; [`PANEL`]: a panel of a multi-panel
-//!   figure);
+//! * [`style`]: the palettes, the marker shapes and the layouts ([`PAGE`]:
+//!   one chart per file; [`BED`]: the same, a little tighter, of `aeolian
+//!   mobility`; [`PANEL`]: a panel of a multi-panel figure);
 //! * [`range`]: axis ranges from the data (padding, from zero, logarithmic);
 //! * [`chart`]: [`Curve`]s (lines or markers, with points flagged as not
 //!   trustworthy drawn hollow), scatter [`Point`]s, legends, and the x-y
@@ -32,7 +32,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use chart::{Chart, Curve, Draw, Point, Points, Scale, panel, semilog_y_chart, xy_chart};
-pub use style::{Marker, PAGE, PALETTE, PANEL, Style, TAB10};
+pub use style::{BED, Marker, PAGE, PALETTE, PANEL, Style, TAB10};
 
 /// A drawing area of an SVG being written.
 pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;

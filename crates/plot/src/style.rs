@@ -90,6 +90,19 @@ pub const PAGE: Style = Style {
     y_pad: 0.05,
 };
 
+/// A single chart of a bed experiment (`aeolian mobility`, which fixes its
+/// axis ranges itself: no padding).
+pub const BED: Style = Style {
+    caption_font: 22,
+    label_font: None,
+    margin: 12,
+    x_label_area: 40,
+    y_label_area: 70,
+    legend_opacity: 0.8,
+    x_pad: 0.0,
+    y_pad: 0.0,
+};
+
 /// A panel of a multi-panel figure (the seed figures): smaller fonts, both
 /// axes padded by 8 %.
 pub const PANEL: Style = Style {

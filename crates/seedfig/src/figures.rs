@@ -475,210 +475,171 @@ fn fig3<const D: usize>(
     })
 }
 
-/// Points of `f(cell)` at `x(a, v, s)`, coloured by `col(a, v, s)` and
-/// marked by `mk(a, v, s)`.
-fn grid_points<const D: usize>(
+/// The grid axis a panel of figs. 4-6 plots against: its points are
+/// coloured and marked by the other two axes, and its lines are means over
+/// one of them.
+#[derive(Clone, Copy)]
+enum Against {
+    /// x: tau*; colour: V; marker: alpha; lines per V, mean over alpha.
+    Shields,
+    /// x: V; colour: alpha; marker: tau*; lines per alpha, mean over tau*.
+    Speed,
+    /// x: alpha; colour: V; marker: tau*; lines per V, mean over tau*.
+    Angle,
+}
+
+/// A panel of `f(cell)` over the grid against `x`.
+fn grid_panel<const D: usize>(
+    area: &plot::Area,
     r: &Results<D>,
-    x: &dyn Fn(usize, usize, usize) -> f64,
+    x: Against,
+    (caption, x_label, y_label): (&str, &str, &str),
     f: &dyn Fn(&CellResult) -> f64,
-    col: &dyn Fn(usize, usize, usize) -> usize,
-    mk: &dyn Fn(usize, usize, usize) -> usize,
-) -> Vec<Point> {
+) -> Result<(), PlotError> {
     let g = &r.grid;
-    let mut out = vec![];
+    let mut points = vec![];
     for a in 0..g.angles.len() {
         for v in 0..g.speeds.len() {
             for s in 0..g.shields.len() {
-                out.push(Point {
-                    x: x(a, v, s),
+                let (px, col, mk) = match x {
+                    Against::Shields => (g.shields[s], v, a),
+                    Against::Speed => (g.speeds[v], a, s),
+                    Against::Angle => (g.angles[a], v, s),
+                };
+                points.push(Point {
+                    x: px,
                     y: f(&r.cells[g.cell(a, v, s)]),
-                    color: color(col(a, v, s)),
-                    marker: Marker::nth(mk(a, v, s)),
+                    color: color(col),
+                    marker: Marker::nth(mk),
                 });
             }
         }
     }
-    out
+    let lines: Vec<Curve> = match x {
+        Against::Shields => (0..g.speeds.len())
+            .map(|v| {
+                Curve::line(
+                    format!("V = {} u* (mean over alpha)", g.speeds[v]),
+                    (0..g.shields.len())
+                        .map(|s| (g.shields[s], r.mean_over_angles(v, s, f)))
+                        .collect(),
+                    color(v),
+                )
+            })
+            .collect(),
+        Against::Speed => (0..g.angles.len())
+            .map(|a| {
+                Curve::line(
+                    format!("alpha = {} deg (mean over tau*)", g.angles[a]),
+                    (0..g.speeds.len())
+                        .map(|v| (g.speeds[v], r.mean_over_shields(a, v, f)))
+                        .collect(),
+                    color(a),
+                )
+            })
+            .collect(),
+        Against::Angle => (0..g.speeds.len())
+            .map(|v| {
+                Curve::line(
+                    format!("V = {} u* (mean over tau*)", g.speeds[v]),
+                    (0..g.angles.len())
+                        .map(|a| (g.angles[a], r.mean_over_shields(a, v, f)))
+                        .collect(),
+                    color(v),
+                )
+            })
+            .collect(),
+    };
+    let markers: Vec<(Marker, String)> = match x {
+        Against::Shields => (0..g.angles.len())
+            .map(|a| (Marker::nth(a), format!("alpha = {} deg", g.angles[a])))
+            .collect(),
+        Against::Speed | Against::Angle => (0..g.shields.len())
+            .map(|s| (Marker::nth(s), format!("tau* = {}", g.shields[s])))
+            .collect(),
+    };
+    plot::panel(
+        area,
+        &chart(
+            caption,
+            x_label,
+            y_label,
+            &points,
+            &lines,
+            &markers,
+            SeriesLabelPosition::UpperLeft,
+        ),
+    )
 }
 
-/// Lines over `s` (tau*) per speed `v`, averaged over angles.
-fn lines_vs_shields<const D: usize>(r: &Results<D>, f: &dyn Fn(&CellResult) -> f64) -> Vec<Curve> {
-    let g = &r.grid;
-    (0..g.speeds.len())
-        .map(|v| {
-            let pts = (0..g.shields.len())
-                .map(|s| (g.shields[s], r.mean_over_angles(v, s, f)))
-                .collect();
-            Curve::line(
-                format!("V = {} u* (mean over alpha)", g.speeds[v]),
-                pts,
-                color(v),
-            )
-        })
-        .collect()
-}
-
-/// Lines over the speed per angle `a`, averaged over tau*.
-fn lines_vs_speed<const D: usize>(r: &Results<D>, f: &dyn Fn(&CellResult) -> f64) -> Vec<Curve> {
-    let g = &r.grid;
-    (0..g.angles.len())
-        .map(|a| {
-            let pts = (0..g.speeds.len())
-                .map(|v| (g.speeds[v], r.mean_over_shields(a, v, f)))
-                .collect();
-            Curve::line(
-                format!("alpha = {} deg (mean over tau*)", g.angles[a]),
-                pts,
-                color(a),
-            )
-        })
-        .collect()
-}
-
-fn angle_markers<const D: usize>(r: &Results<D>) -> Vec<(Marker, String)> {
-    (0..r.grid.angles.len())
-        .map(|a| (Marker::nth(a), format!("alpha = {} deg", r.grid.angles[a])))
-        .collect()
-}
-
-fn shields_markers<const D: usize>(r: &Results<D>) -> Vec<(Marker, String)> {
-    (0..r.grid.shields.len())
-        .map(|s| (Marker::nth(s), format!("tau* = {}", r.grid.shields[s])))
-        .collect()
-}
+const TAU: &str = "Shields number tau*";
+const SPEED: &str = "impact speed V / u*";
 
 fn fig4<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
-    let g = &r.grid;
-    let f = |c: &CellResult| c.stats.ejecta_mean;
-    let pts = grid_points(r, &|_, _, s| g.shields[s], &f, &|_, v, _| v, &|a, _, _| a);
-    let lines = lines_vs_shields(r, &f);
+    let n = r.cells.iter().map(|c| c.records.len());
+    let caption = format!(
+        "Fig. 4: ejecta per impact ({} grains; {}-{} impacts per condition)",
+        r.grains,
+        n.clone().min().unwrap_or(0),
+        n.max().unwrap_or(0)
+    );
     svg(path, (820, 560), |root| {
-        plot::panel(
-            root,
-            &chart(
-                &format!(
-                    "Fig. 4: ejecta per impact ({} grains; {}-{} impacts per condition)",
-                    r.grains,
-                    r.cells.iter().map(|c| c.records.len()).min().unwrap_or(0),
-                    r.cells.iter().map(|c| c.records.len()).max().unwrap_or(0)
-                ),
-                "Shields number tau*",
-                "N_ej (mean per impact)",
-                &pts,
-                &lines,
-                &angle_markers(r),
-                SeriesLabelPosition::UpperLeft,
-            ),
-        )
+        let labels = (caption.as_str(), TAU, "N_ej (mean per impact)");
+        grid_panel(root, r, Against::Shields, labels, &|c| c.stats.ejecta_mean)
     })
 }
 
 fn fig5<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
-    let g = &r.grid;
-    let mean_u = |c: &CellResult| c.speed_mean_u();
-    let var_u = |c: &CellResult| c.speed_var_u();
-    let mean_gd = |c: &CellResult| c.stats.ejection_speed_mean;
     svg(path, (1650, 560), |root| {
         let p = root.split_evenly((1, 3));
-        plot::panel(
+        grid_panel(
             &p[0],
-            &chart(
-                "Fig. 5(a): mean ejection speed V_m",
-                "Shields number tau*",
-                "V_m / u*",
-                &grid_points(
-                    r,
-                    &|_, _, s| g.shields[s],
-                    &mean_u,
-                    &|_, v, _| v,
-                    &|a, _, _| a,
-                ),
-                &lines_vs_shields(r, &mean_u),
-                &angle_markers(r),
-                SeriesLabelPosition::UpperLeft,
-            ),
+            r,
+            Against::Shields,
+            ("Fig. 5(a): mean ejection speed V_m", TAU, "V_m / u*"),
+            &|c| c.speed_mean_u(),
         )?;
-        plot::panel(
+        grid_panel(
             &p[1],
-            &chart(
-                "Fig. 5(b): ejection speed variance",
-                "impact speed V / u*",
-                "Sigma_V^2 / u*^2",
-                &grid_points(
-                    r,
-                    &|_, v, _| g.speeds[v],
-                    &var_u,
-                    &|a, _, _| a,
-                    &|_, _, s| s,
-                ),
-                &lines_vs_speed(r, &var_u),
-                &shields_markers(r),
-                SeriesLabelPosition::UpperLeft,
-            ),
+            r,
+            Against::Speed,
+            ("Fig. 5(b): ejection speed variance", SPEED, "Sigma_V^2 / u*^2"),
+            &|c| c.speed_var_u(),
         )?;
-        plot::panel(
+        grid_panel(
             &p[2],
-            &chart(
+            r,
+            Against::Shields,
+            (
                 "(c) V_m in sqrt(gD) (no 1/sqrt(tau*) of the u* unit)",
-                "Shields number tau*",
+                TAU,
                 "V_m / sqrt(g D)",
-                &grid_points(
-                    r,
-                    &|_, _, s| g.shields[s],
-                    &mean_gd,
-                    &|_, v, _| v,
-                    &|a, _, _| a,
-                ),
-                &lines_vs_shields(r, &mean_gd),
-                &angle_markers(r),
-                SeriesLabelPosition::UpperLeft,
             ),
+            &|c| c.stats.ejection_speed_mean,
         )
     })
 }
 
 fn fig6<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
-    let g = &r.grid;
-    let mean = |c: &CellResult| c.stats.ejection_angle_mean;
-    let var = |c: &CellResult| c.stats.ejection_angle_var;
-    // (a) beta_m against alpha, one line per V (mean over tau*)
-    let lines_a: Vec<Curve> = (0..g.speeds.len())
-        .map(|v| {
-            let pts = (0..g.angles.len())
-                .map(|a| (g.angles[a], r.mean_over_shields(a, v, &mean)))
-                .collect();
-            Curve::line(
-                format!("V = {} u* (mean over tau*)", g.speeds[v]),
-                pts,
-                color(v),
-            )
-        })
-        .collect();
     svg(path, (1250, 560), |root| {
         let p = root.split_evenly((1, 2));
-        plot::panel(
+        grid_panel(
             &p[0],
-            &chart(
+            r,
+            Against::Angle,
+            (
                 "Fig. 6(a): mean ejection angle beta_m",
                 "impact angle alpha [deg]",
                 "beta_m [deg above horizontal]",
-                &grid_points(r, &|a, _, _| g.angles[a], &mean, &|_, v, _| v, &|_, _, s| s),
-                &lines_a,
-                &shields_markers(r),
-                SeriesLabelPosition::UpperLeft,
             ),
+            &|c| c.stats.ejection_angle_mean,
         )?;
-        plot::panel(
+        grid_panel(
             &p[1],
-            &chart(
-                "Fig. 6(b): ejection angle variance",
-                "impact speed V / u*",
-                "Sigma_beta^2 [deg^2]",
-                &grid_points(r, &|_, v, _| g.speeds[v], &var, &|a, _, _| a, &|_, _, s| s),
-                &lines_vs_speed(r, &var),
-                &shields_markers(r),
-                SeriesLabelPosition::UpperLeft,
-            ),
+            r,
+            Against::Speed,
+            ("Fig. 6(b): ejection angle variance", SPEED, "Sigma_beta^2 [deg^2]"),
+            &|c| c.stats.ejection_angle_var,
         )
     })
 }
