@@ -199,7 +199,9 @@ fn write_svg<const D: usize>(path: &Path, s: &Sweep) -> anyhow::Result<()> {
         style: BED,
         ..Chart::new(&caption, "Shields number tau*", ylabel, &curves)
     };
-    Ok(plot::svg(path, PLOT_SIZE, |root| plot::panel(root, &chart))?)
+    Ok(plot::svg(path, PLOT_SIZE, |root| {
+        plot::panel(root, &chart)
+    })?)
 }
 
 fn go<const D: usize>(cfg: &Config, common: &Common) -> anyhow::Result<()> {

@@ -268,11 +268,7 @@ pub fn panel(area: &Area, chart: &Chart<'_>) -> Result<(), PlotError> {
         st.y_pad,
         chart.y_from_zero,
     )?;
-    let mut b = ChartBuilder::on(area);
-    b.caption(chart.caption, ("sans-serif", st.caption_font))
-        .margin(st.margin)
-        .x_label_area_size(st.x_label_area)
-        .y_label_area_size(st.y_label_area);
+    let mut b = frame(area, chart.caption, st.caption_font, st);
     macro_rules! draw {
         ($x:expr, $y:expr) => {{
             let mut ctx = b.build_cartesian_2d($x, $y)?;
@@ -380,16 +376,46 @@ where
         legend_marker(anno, *m);
     }
     if legend {
-        let mut labels = ctx.configure_series_labels();
-        labels
-            .position(chart.legend_at.clone())
-            .background_style(WHITE.mix(st.legend_opacity))
-            .border_style(BLACK);
-        if let Some(f) = st.label_font {
-            labels.label_font(("sans-serif", f));
-        }
-        labels.draw()?;
+        draw_legend(ctx, st, chart.legend_at.clone())?;
     }
+    Ok(())
+}
+
+/// A chart builder on `area` with `style`'s margin and label areas and a
+/// caption of `caption_font` \[px\] (for figures drawn element by element).
+pub fn frame<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: &str,
+    caption_font: u32,
+    style: &Style,
+) -> ChartBuilder<'a, 'b, SVGBackend<'b>> {
+    let mut b = ChartBuilder::on(area);
+    b.caption(caption, ("sans-serif", caption_font))
+        .margin(style.margin)
+        .x_label_area_size(style.x_label_area)
+        .y_label_area_size(style.y_label_area);
+    b
+}
+
+/// The legend of the labelled series of `ctx` at `at`, in `style` (white
+/// background of its opacity, black border, its label font).
+pub fn draw_legend<'b, CT>(
+    ctx: &mut ChartContext<'b, SVGBackend<'b>, CT>,
+    style: &Style,
+    at: SeriesLabelPosition,
+) -> Result<(), PlotError>
+where
+    CT: plotters::coord::CoordTranslate,
+{
+    let mut labels = ctx.configure_series_labels();
+    labels
+        .position(at)
+        .background_style(WHITE.mix(style.legend_opacity))
+        .border_style(BLACK);
+    if let Some(f) = style.label_font {
+        labels.label_font(("sans-serif", f));
+    }
+    labels.draw()?;
     Ok(())
 }
 

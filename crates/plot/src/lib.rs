@@ -31,7 +31,9 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-pub use chart::{Chart, Curve, Draw, Point, Points, Scale, panel, semilog_y_chart, xy_chart};
+pub use chart::{
+    Chart, Curve, Draw, Point, Points, Scale, draw_legend, frame, panel, semilog_y_chart, xy_chart,
+};
 pub use style::{BED, Marker, PAGE, PALETTE, PANEL, Style, TAB10};
 
 /// A drawing area of an SVG being written.

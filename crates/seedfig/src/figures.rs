@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use plot::{Chart, Curve, Marker, PANEL, PlotError, Point, TAB10, svg};
+use plot::{Chart, Curve, Marker, PANEL, PlotError, Point, Style, TAB10, svg};
 use plotters::prelude::*;
 
 use crate::analysis::{
@@ -34,6 +34,18 @@ const CAPTION_FONT: u32 = PANEL.caption_font;
 const LABEL_FONT: u32 = match PANEL.label_font {
     Some(f) => f,
     None => 14,
+};
+
+/// Layouts of fig. 2's tight panels and of fig. 3's charts (wider y labels).
+const FIG2_LAYOUT: Style = Style {
+    margin: 8,
+    x_label_area: 30,
+    y_label_area: 40,
+    ..PANEL
+};
+const FIG3_LAYOUT: Style = Style {
+    y_label_area: 70,
+    ..PANEL
 };
 
 /// Colour of series `i` (the tab10 cycle).
@@ -232,19 +244,13 @@ fn fig2<const D: usize>(
             let l = bed.period[0];
             let aim = t.spec.aim_x * l;
             let tr = &t.trace;
-            let mut chart = ChartBuilder::on(area)
-                .caption(
-                    format!(
-                        "({}) alpha {a} deg, V {v} u* ({:.0} sqrt(gD)), tau* {tau}: {} ejecta",
-                        (b'a' + k as u8) as char,
-                        t.spec.speed,
-                        t.outcome.ejecta.len()
-                    ),
-                    ("sans-serif", LABEL_FONT + 1),
-                )
-                .margin(8)
-                .x_label_area_size(30)
-                .y_label_area_size(40)
+            let caption = format!(
+                "({}) alpha {a} deg, V {v} u* ({:.0} sqrt(gD)), tau* {tau}: {} ejecta",
+                (b'a' + k as u8) as char,
+                t.spec.speed,
+                t.outcome.ejecta.len()
+            );
+            let mut chart = plot::frame(area, &caption, LABEL_FONT + 1, &FIG2_LAYOUT)
                 .build_cartesian_2d(-half..half, 0.0..top)?;
             chart
                 .configure_mesh()
@@ -373,30 +379,22 @@ fn fig3<const D: usize>(
     };
     svg(file, (960, 820), |root| {
         let (up, down) = root.split_vertically(410);
-        let mut ch = ChartBuilder::on(&up)
-            .caption(
-                format!(
-                    "Fig. 3(a): contact-force resultant F_s; alpha {a} deg, V {v} u*, tau* {tau} (fig. 2a)"
-                ),
-                ("sans-serif", CAPTION_FONT - 2),
-            )
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
+        let caption = format!(
+            "Fig. 3(a): contact-force resultant F_s; alpha {a} deg, V {v} u*, tau* {tau} (fig. 2a)"
+        );
+        let mut ch = plot::frame(&up, &caption, CAPTION_FONT - 2, &FIG3_LAYOUT)
             .build_cartesian_2d(x(k0)..x1, (FIG3_FORCE_FLOOR..2.0 * fmax).log_scale())?;
         ch.configure_mesh()
             .x_desc("t u*/D from the impactor's first contact")
             .y_desc("F_s / (m g')")
             .label_style(("sans-serif", LABEL_FONT))
             .draw()?;
-        let mut ch2 = ChartBuilder::on(&down)
-            .caption(
-                "Fig. 3(b): direction psi of F_s (deg from +x towards +z); x: last contact in the window",
-                ("sans-serif", CAPTION_FONT - 2),
-            )
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
+        let mut ch2 = plot::frame(
+            &down,
+            "Fig. 3(b): direction psi of F_s (deg from +x towards +z); x: last contact in the window",
+            CAPTION_FONT - 2,
+            &FIG3_LAYOUT,
+        )
             .build_cartesian_2d(x(k0)..x1, -180.0..180.0)?;
         ch2.configure_mesh()
             .x_desc("t u*/D from the impactor's first contact")
@@ -465,13 +463,7 @@ fn fig3<const D: usize>(
                 }
             }
         }
-        ch.configure_series_labels()
-            .label_font(("sans-serif", LABEL_FONT))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
-        Ok(())
+        plot::draw_legend(&mut ch, &PANEL, SeriesLabelPosition::UpperRight)
     })
 }
 
@@ -603,7 +595,11 @@ fn fig5<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
             &p[1],
             r,
             Against::Speed,
-            ("Fig. 5(b): ejection speed variance", SPEED, "Sigma_V^2 / u*^2"),
+            (
+                "Fig. 5(b): ejection speed variance",
+                SPEED,
+                "Sigma_V^2 / u*^2",
+            ),
             &|c| c.speed_var_u(),
         )?;
         grid_panel(
@@ -638,7 +634,11 @@ fn fig6<const D: usize>(path: &Path, r: &Results<D>) -> Result<(), PlotError> {
             &p[1],
             r,
             Against::Speed,
-            ("Fig. 6(b): ejection angle variance", SPEED, "Sigma_beta^2 [deg^2]"),
+            (
+                "Fig. 6(b): ejection angle variance",
+                SPEED,
+                "Sigma_beta^2 [deg^2]",
+            ),
             &|c| c.stats.ejection_angle_var,
         )
     })
