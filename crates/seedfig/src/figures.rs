@@ -480,6 +480,9 @@ enum Against {
     Angle,
 }
 
+/// The legend label of a line of a grid panel, from its series value.
+type SeriesLabel = fn(f64) -> String;
+
 /// A panel of `f(cell)` over the grid against `x`.
 fn grid_panel<const D: usize>(
     area: &plot::Area,
@@ -507,41 +510,29 @@ fn grid_panel<const D: usize>(
             }
         }
     }
-    let lines: Vec<Curve> = match x {
-        Against::Shields => (0..g.speeds.len())
-            .map(|v| {
-                Curve::line(
-                    format!("V = {} u* (mean over alpha)", g.speeds[v]),
-                    (0..g.shields.len())
-                        .map(|s| (g.shields[s], r.mean_over_angles(v, s, f)))
-                        .collect(),
-                    color(v),
-                )
-            })
-            .collect(),
-        Against::Speed => (0..g.angles.len())
-            .map(|a| {
-                Curve::line(
-                    format!("alpha = {} deg (mean over tau*)", g.angles[a]),
-                    (0..g.speeds.len())
-                        .map(|v| (g.speeds[v], r.mean_over_shields(a, v, f)))
-                        .collect(),
-                    color(a),
-                )
-            })
-            .collect(),
-        Against::Angle => (0..g.speeds.len())
-            .map(|v| {
-                Curve::line(
-                    format!("V = {} u* (mean over tau*)", g.speeds[v]),
-                    (0..g.angles.len())
-                        .map(|a| (g.angles[a], r.mean_over_shields(a, v, f)))
-                        .collect(),
-                    color(v),
-                )
-            })
-            .collect(),
+    // lines: one per series value, over the x axis, a mean over the third
+    let (series, xs, label): (&[f64], &[f64], SeriesLabel) = match x {
+        Against::Shields => (&g.speeds, &g.shields, |v| {
+            format!("V = {v} u* (mean over alpha)")
+        }),
+        Against::Speed => (&g.angles, &g.speeds, |a| {
+            format!("alpha = {a} deg (mean over tau*)")
+        }),
+        Against::Angle => (&g.speeds, &g.angles, |v| {
+            format!("V = {v} u* (mean over tau*)")
+        }),
     };
+    let mean = |i: usize, j: usize| match x {
+        Against::Shields => r.mean_over_angles(i, j, f),
+        Against::Speed => r.mean_over_shields(i, j, f),
+        Against::Angle => r.mean_over_shields(j, i, f),
+    };
+    let lines: Vec<Curve> = (0..series.len())
+        .map(|i| {
+            let pts = (0..xs.len()).map(|j| (xs[j], mean(i, j))).collect();
+            Curve::line(label(series[i]), pts, color(i))
+        })
+        .collect();
     let markers: Vec<(Marker, String)> = match x {
         Against::Shields => (0..g.angles.len())
             .map(|a| (Marker::nth(a), format!("alpha = {} deg", g.angles[a])))
