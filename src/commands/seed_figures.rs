@@ -123,30 +123,31 @@ fn print_tables<const D: usize>(r: &Results<D>) {
             avg(&|t| t.last.depth),
         );
     }
-    let table_vs = |title: &str, f: &dyn Fn(&CellResult) -> f64| {
-        println!(
-            "{title} (mean over alpha); rows V/u*, columns tau* {:?}",
-            g.shields
-        );
+    // a table of f, rows V/u*, columns tau* (mean over alpha) or alpha
+    // (mean over tau*)
+    let table = |title: &str, over_alpha: bool, f: &dyn Fn(&CellResult) -> f64| {
+        let (mean_over, cols, name) = if over_alpha {
+            ("alpha", &g.shields, "tau*")
+        } else {
+            ("tau*", &g.angles, "alpha")
+        };
+        println!("{title} (mean over {mean_over}); rows V/u*, columns {name} {cols:?}");
         for v in 0..g.speeds.len() {
-            let row: Vec<String> = (0..g.shields.len())
-                .map(|s| format!("{:8.3}", r.mean_over_angles(v, s, f)))
+            let row: Vec<String> = (0..cols.len())
+                .map(|k| {
+                    let m = if over_alpha {
+                        r.mean_over_angles(v, k, f)
+                    } else {
+                        r.mean_over_shields(k, v, f)
+                    };
+                    format!("{m:8.3}")
+                })
                 .collect();
             println!("  V {:<5} {}", g.speeds[v], row.join(" "));
         }
     };
-    let table_va = |title: &str, f: &dyn Fn(&CellResult) -> f64| {
-        println!(
-            "{title} (mean over tau*); rows V/u*, columns alpha {:?}",
-            g.angles
-        );
-        for v in 0..g.speeds.len() {
-            let row: Vec<String> = (0..g.angles.len())
-                .map(|a| format!("{:8.3}", r.mean_over_shields(a, v, f)))
-                .collect();
-            println!("  V {:<5} {}", g.speeds[v], row.join(" "));
-        }
-    };
+    let table_vs = |title: &str, f: &dyn Fn(&CellResult) -> f64| table(title, true, f);
+    let table_va = |title: &str, f: &dyn Fn(&CellResult) -> f64| table(title, false, f);
     table_vs("fig 4: ejecta per impact N_ej", &|c| c.stats.ejecta_mean);
     table_vs("      impact speed V/sqrt(gD)", &|c| c.speed_gd);
     table_vs("fig 5a: mean ejection speed V_m/u*", &|c| c.speed_mean_u());

@@ -95,22 +95,19 @@ impl Curve {
     /// The valid points split into runs between invalid or non-finite ones
     /// (the line's pieces), and the invalid points.
     pub fn pieces(&self) -> (Vec<Points>, Points) {
-        let mut runs = vec![vec![]];
-        let mut invalid = vec![];
-        for (i, &p) in self.points.iter().enumerate() {
-            if !(p.0.is_finite() && p.1.is_finite()) {
-                runs.push(vec![]);
-                continue;
-            }
-            let ok = self.valid.as_ref().is_none_or(|v| v[i]);
-            if ok {
-                runs.last_mut().expect("never empty").push(p);
-            } else {
-                invalid.push(p);
-                runs.push(vec![]);
-            }
-        }
-        runs.retain(|r| !r.is_empty());
+        self.pieces_where(|p| p.0.is_finite() && p.1.is_finite())
+    }
+
+    /// [`Curve::pieces`] of the points `shown` (the others break the line
+    /// and are not listed).
+    fn pieces_where(&self, shown: impl Fn((f64, f64)) -> bool) -> (Vec<Points>, Points) {
+        let ok = |i: usize| self.valid.as_ref().is_none_or(|v| v[i]);
+        let pts = || self.points.iter().copied().enumerate();
+        let runs = range::runs(pts().map(|(i, p)| (shown(p) && ok(i)).then_some(p)));
+        let invalid = pts()
+            .filter(|&(i, p)| shown(p) && !ok(i))
+            .map(|(_, p)| p)
+            .collect();
         (runs, invalid)
     }
 
@@ -302,18 +299,9 @@ where
     let mut legend = false;
     for c in chart.curves {
         let col = c.color;
-        let (mut runs, mut invalid) = c.pieces();
-        // points a log axis cannot show break the line
-        runs = runs
-            .into_iter()
-            .flat_map(|r| {
-                r.split(|&p| !chart.shows(p))
-                    .map(<[(f64, f64)]>::to_vec)
-                    .collect::<Vec<_>>()
-            })
-            .filter(|r| !r.is_empty())
-            .collect();
-        invalid.retain(|&p| chart.shows(p));
+        // points the axes cannot show (non-finite, <= 0 on a log axis) break
+        // the line
+        let (mut runs, invalid) = c.pieces_where(|p| chart.shows(p));
         match c.draw {
             Draw::Markers => {
                 let pts: Points = runs.into_iter().flatten().collect();

@@ -53,9 +53,35 @@ pub fn logarithmic(vals: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     })
 }
 
+/// The maximal runs of consecutive `Some` items (a `None` breaks the run;
+/// empty runs are dropped): the pieces of a polyline with gaps.
+pub fn runs<T>(items: impl IntoIterator<Item = Option<T>>) -> Vec<Vec<T>> {
+    let mut out = vec![vec![]];
+    for q in items {
+        match q {
+            Some(p) => out.last_mut().expect("never empty").push(p),
+            None => {
+                if !out.last().expect("never empty").is_empty() {
+                    out.push(vec![]);
+                }
+            }
+        }
+    }
+    out.retain(|r| !r.is_empty());
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn runs_split_at_gaps() {
+        let r = runs([None, Some(1), Some(2), None, None, Some(3), None]);
+        assert_eq!(r, vec![vec![1, 2], vec![3]]);
+        assert!(runs::<i32>([None, None]).is_empty());
+        assert_eq!(runs([Some(1)]), vec![vec![1]]);
+    }
 
     #[test]
     fn linear_ranges_pad_and_start_from_zero() {

@@ -188,22 +188,17 @@ fn outline(x: f64, z: f64, rad: f64) -> Vec<(f64, f64)> {
 /// [`MAX_PATH_POINTS`] points overall.
 fn clipped(pts: &[(f64, f64)], x0: f64, x1: f64, z0: f64, z1: f64) -> Vec<Vec<(f64, f64)>> {
     let step = pts.len().div_ceil(MAX_PATH_POINTS).max(1);
-    let mut out = vec![];
-    let mut cur = vec![];
-    for (k, &(x, z)) in pts.iter().enumerate() {
+    let thinned = pts.iter().enumerate().filter_map(|(k, &(x, z))| {
         let inside = x >= x0 && x <= x1 && z >= z0 && z <= z1;
-        if inside {
-            if k % step == 0 || k + 1 == pts.len() {
-                cur.push((x, z));
-            }
-        } else if !cur.is_empty() {
-            out.push(std::mem::take(&mut cur));
+        if !inside {
+            Some(None) // a gap
+        } else if k % step == 0 || k + 1 == pts.len() {
+            Some(Some((x, z)))
+        } else {
+            None // thinned out, no gap
         }
-    }
-    if !cur.is_empty() {
-        out.push(cur);
-    }
-    out
+    });
+    plot::range::runs(thinned)
 }
 
 fn fig2<const D: usize>(
@@ -320,26 +315,12 @@ fn fig2<const D: usize>(
     })
 }
 
-/// Runs of consecutive `Some` values as polylines.
+/// Runs of two or more consecutive `Some` values as polylines (single
+/// samples are drawn as dots).
 fn runs(pts: &[Option<(f64, f64)>]) -> Vec<Vec<(f64, f64)>> {
-    let mut out = vec![];
-    let mut cur = vec![];
-    for q in pts {
-        match q {
-            Some(p) => cur.push(*p),
-            None => {
-                if cur.len() > 1 {
-                    out.push(std::mem::take(&mut cur));
-                } else {
-                    cur.clear();
-                }
-            }
-        }
-    }
-    if cur.len() > 1 {
-        out.push(cur);
-    }
-    out
+    let mut r = plot::range::runs(pts.iter().copied());
+    r.retain(|r| r.len() > 1);
+    r
 }
 
 fn fig3<const D: usize>(
