@@ -32,25 +32,14 @@ use std::time::Duration;
 
 use aeolian_core::Physics;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use dem::DemConfig;
 use dem::experiments::impact::{ImpactSpec, control_run, run_impact};
 
 /// Impacts per iteration, aimed at `(k + 0.5) / AIMS` of the bed length.
 const AIMS: usize = 8;
 
-/// The `[dem]` section of the wide table's config.
-fn table_config() -> DemConfig {
-    let text = include_str!("../../../configs/table_wide.toml");
-    let doc: toml::Table = toml::from_str(text).expect("configs/table_wide.toml");
-    doc.get("dem")
-        .cloned()
-        .map(|d| d.try_into().expect("[dem] of configs/table_wide.toml"))
-        .unwrap_or_default()
-}
-
 fn impact(c: &mut Criterion) {
     let p = Physics::default();
-    let cfg = table_config();
+    let cfg = common::wide_table_config();
     cfg.validate(&p).expect("valid table config");
     let bed = dem::bed::prepare_many::<2>(&cfg, &p, 1, 1)
         .expect("the table's first bed")

@@ -31,7 +31,6 @@ mod common;
 use std::fmt::Write as _;
 
 use aeolian_core::Physics;
-use dem::DemConfig;
 use dem::experiments::impact::{ImpactOutcome, ImpactSpec, control_run, run_impact};
 use rand::RngExt;
 use rayon::prelude::*;
@@ -97,16 +96,6 @@ fn parse_args() -> Args {
         }
     }
     a
-}
-
-/// The `[dem]` section of the wide table's config.
-fn table_config() -> DemConfig {
-    let text = include_str!("../../../configs/table_wide.toml");
-    let doc: toml::Table = toml::from_str(text).expect("configs/table_wide.toml");
-    doc.get("dem")
-        .cloned()
-        .map(|d| d.try_into().expect("[dem] of configs/table_wide.toml"))
-        .unwrap_or_default()
 }
 
 /// One impact's outcome and cost.
@@ -187,7 +176,7 @@ fn main() {
     let mut report = serde_json::Map::new();
     let mut md = String::new();
     for &(stiffness, spc) in &a.variants {
-        let mut cfg = table_config();
+        let mut cfg = common::wide_table_config();
         cfg.stiffness = stiffness;
         cfg.steps_per_contact = spc;
         cfg.impact.duration = a.caps.iter().cloned().fold(0.0, f64::max);

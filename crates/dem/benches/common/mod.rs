@@ -38,6 +38,17 @@ pub fn lammps_config(p: &Physics) -> DemConfig {
     }
 }
 
+/// The `[dem]` section of `configs/table_wide.toml` (the wide table's DEM:
+/// `k_n = 4e6 m g'/D`, impacts ending 2 sqrt(D/g) after the release).
+pub fn wide_table_config() -> DemConfig {
+    let text = include_str!("../../../../configs/table_wide.toml");
+    let doc: toml::Table = toml::from_str(text).expect("configs/table_wide.toml");
+    doc.get("dem")
+        .cloned()
+        .map(|d| d.try_into().expect("[dem] of configs/table_wide.toml"))
+        .unwrap_or_default()
+}
+
 /// A 3D bed of about 5000 mobile grains (8 layers on 25 D x 25 D) at the
 /// default contact law.
 pub fn config_3d() -> DemConfig {
