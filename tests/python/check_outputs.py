@@ -62,6 +62,9 @@ def make_outputs(binary, d):
     run(binary, "hop", "--u-star", "0.4", "--speed", "1", "--angle", "40",
         "--ensemble", "20", "--out", str(d / "hops.h5"))
     out["hops"] = d / "hops.h5"
+    run(binary, "seed-figures", "--quick", "--config", "configs/seed_paper.toml",
+        "--out", str(d / "seed_figures.h5"))
+    out["seed_figures"] = d / "seed_figures.h5"
     return out
 
 
@@ -110,6 +113,16 @@ CHECKS = {
     "trace": [("h5py", "aeolian impact trace"), ("xarray", None, ["time", "grain"], ["time", "traced_grain"], "contact_force")],
     "hop": [("h5py", "aeolian trajectory"), ("xarray", None, ["t"], ["t"], "x")],
     "hops": [("h5py", "aeolian hop ensemble"), ("xarray", None, ["hop"], [], "length")],
+    "seed_figures": [
+        ("h5py", "aeolian seed figures"),
+        ("xarray", None, ["bed"], [], "bed_surface"),
+        ("xarray", "mobility", ["shields", "bed"], ["shields"], "probability_per_bed"),
+        ("xarray", "grid", ["angle", "speed_over_u_star", "shields"], ["angle", "speed_over_u_star", "shields"], "ejecta_mean"),
+        ("xarray", "ejecta", ["ejectum", "component"], [], "velocity"),
+        ("xarray", "impacts", ["impact", "component"], [], "rebound_velocity"),
+        ("xarray", "fig2/panel_a_0", ["time", "grain", "axis"], ["time"], "position"),
+        ("xarray", "fig3", ["time", "traced"], ["time"], "contact_force"),
+    ],
 }
 
 

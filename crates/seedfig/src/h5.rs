@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use aeolian_core::h5::{self, Dim};
 use aeolian_core::output::{write_atomically, write_str_attr};
 
 use aeolian_core::output::Provenance;
@@ -17,30 +18,17 @@ fn attr_u64(loc: &hdf5::Location, name: &str, v: u64) -> hdf5::Result<()> {
     loc.new_attr::<u64>().create(name)?.write_scalar(&v)
 }
 
-/// 1-D f64 dataset with a `units` attribute.
-fn ds_f64(g: &hdf5::Group, name: &str, data: &[f64], units: &str) -> hdf5::Result<()> {
-    let ds = g.new_dataset_builder().with_data(data).create(name)?;
-    write_str_attr(&ds, "units", units)
-}
-
-/// N-D f64 dataset (row-major `data`) with a `units` attribute.
-fn ds_nd(
+/// A variable over `dims` with `units`, through the one HDF5 writer
+/// (`aeolian_core::h5`: dimension scales, no time stamps); the description
+/// is its name.
+fn var<T: hdf5::H5Type>(
     g: &hdf5::Group,
     name: &str,
-    shape: &[usize],
-    data: &[f64],
+    data: &[T],
+    dims: &[&Dim],
     units: &str,
 ) -> hdf5::Result<()> {
-    let ds = g.new_dataset::<f64>().shape(shape).create(name)?;
-    ds.write_raw(data)?;
-    write_str_attr(&ds, "units", units)
-}
-
-fn ds_u64(g: &hdf5::Group, name: &str, shape: &[usize], data: &[u64]) -> hdf5::Result<()> {
-    g.new_dataset::<u64>()
-        .shape(shape)
-        .create(name)?
-        .write_raw(data)
+    h5::variable(g, name, data, dims, units, name).map(|_| ())
 }
 
 /// Root attribute `format` of `seed_figures.h5`.
@@ -73,33 +61,29 @@ pub fn write<const D: usize>(
         attr_f64(&f, "seconds", seconds)?;
         attr_f64(&f, "particle_steps", r.particle_steps as f64)?;
         let surfaces: Vec<f64> = r.beds.iter().map(|b| b.surface / p.diameter).collect();
-        ds_f64(&f, "bed_surface", &surfaces, "D")?;
+        let bed = h5::dimension(&f, "bed", surfaces.len())?;
+        var(&f, "bed_surface", &surfaces, &[&bed], "D")?;
 
         // fig. 1
         let m = f.create_group("mobility")?;
-        ds_f64(&m, "shields", &r.mob_shields, "1")?;
+        let ms = h5::coordinate(&m, "shields", &r.mob_shields, "1", "bed Shields number")?;
         let unit = if D == 2 {
             "1 / (sqrt(D/g) D)"
         } else {
             "1 / (sqrt(D/g) D^2)"
         };
-        ds_f64(&m, "probability", &r.mob_mean, unit)?;
+        var(&m, "probability", &r.mob_mean, &[&ms], unit)?;
         let nb = r.mob_runs.first().map_or(0, |v| v.len());
+        let mb = h5::dimension(&m, "bed", nb)?;
         let per_bed: Vec<f64> = r.mob_runs.iter().flatten().map(|x| x.probability).collect();
-        ds_nd(
-            &m,
-            "probability_per_bed",
-            &[r.mob_shields.len(), nb],
-            &per_bed,
-            unit,
-        )?;
+        var(&m, "probability_per_bed", &per_bed, &[&ms, &mb], unit)?;
         let moved: Vec<u64> = r
             .mob_runs
             .iter()
             .flatten()
             .map(|x| x.moved as u64)
             .collect();
-        ds_u64(&m, "moved", &[r.mob_shields.len(), nb], &moved)?;
+        var(&m, "moved", &moved, &[&ms, &mb], "1")?;
         attr_f64(&m, "duration", cfg.dem.mobility.duration)?;
         attr_f64(&m, "displacement", cfg.dem.mobility.displacement)?;
         attr_f64(&m, "critical_shields", r.critical.unwrap_or(f64::NAN))?;
@@ -107,19 +91,30 @@ pub fn write<const D: usize>(
         // figs. 4-6: the grid
         let g = &r.grid;
         let gr = f.create_group("grid")?;
-        ds_f64(&gr, "angle", &g.angles, "deg below horizontal")?;
-        ds_f64(&gr, "speed_over_u_star", &g.speeds, "u*")?;
-        ds_f64(&gr, "shields", &g.shields, "1")?;
+        let ga = h5::coordinate(
+            &gr,
+            "angle",
+            &g.angles,
+            "deg below horizontal",
+            "impact angle",
+        )?;
+        let gv = h5::coordinate(
+            &gr,
+            "speed_over_u_star",
+            &g.speeds,
+            "u*",
+            "impact speed over u*",
+        )?;
+        let gs = h5::coordinate(&gr, "shields", &g.shields, "1", "bed Shields number")?;
         let ur: Vec<f64> = g
             .shields
             .iter()
             .map(|&t| p.u_star_of_shields(t) / p.speed_scale())
             .collect();
-        ds_f64(&gr, "u_star", &ur, "sqrt(g D)")?;
-        let shape = [g.angles.len(), g.speeds.len(), g.shields.len()];
+        var(&gr, "u_star", &ur, &[&gs], "sqrt(g D)")?;
         let field = |name: &str, units: &str, v: &dyn Fn(&crate::CellResult) -> f64| {
             let data: Vec<f64> = r.cells.iter().map(v).collect();
-            ds_nd(&gr, name, &shape, &data, units)
+            var(&gr, name, &data, &[&ga, &gv, &gs], units)
         };
         field("impact_speed", "sqrt(g D)", &|c| c.speed_gd)?;
         field("impacts", "1", &|c| c.stats.n_impacts as f64)?;
@@ -145,7 +140,8 @@ pub fn write<const D: usize>(
         field("wind_mobilized", "1", &|c| c.wind_mobilized as f64)?;
         field("came_to_rest", "1", &|c| c.came_to_rest as f64)?;
         // every ejectum and every impact, to recompute anything
-        let (mut cell, mut real, mut vel) = (vec![], vec![], vec![]);
+        let (mut cell, mut real, mut vel): (Vec<u64>, Vec<u64>, Vec<f64>) =
+            (vec![], vec![], vec![]);
         let (mut icell, mut ireal, mut nej, mut reb) = (vec![], vec![], vec![], vec![]);
         for (k, c) in r.cells.iter().enumerate() {
             for (i, rec) in c.records.iter().enumerate() {
@@ -162,24 +158,22 @@ pub fn write<const D: usize>(
         }
         let ej = f.create_group("ejecta")?;
         write_str_attr(&ej, "cell", "grid cell (a * n_speeds + v) * n_shields + s")?;
-        ds_u64(&ej, "cell", &[cell.len()], &cell)?;
-        ds_u64(&ej, "realization", &[real.len()], &real)?;
-        ds_nd(
-            &ej,
-            "velocity",
-            &[cell.len(), 2],
-            &vel,
-            "sqrt(g D), [vx, vz]",
-        )?;
+        let en = h5::dimension(&ej, "ejectum", cell.len())?;
+        let ec = h5::dimension(&ej, "component", 2)?;
+        var(&ej, "cell", &cell, &[&en], "1")?;
+        var(&ej, "realization", &real, &[&en], "1")?;
+        var(&ej, "velocity", &vel, &[&en, &ec], "sqrt(g D), [vx, vz]")?;
         let im = f.create_group("impacts")?;
-        ds_u64(&im, "cell", &[icell.len()], &icell)?;
-        ds_u64(&im, "realization", &[ireal.len()], &ireal)?;
-        ds_u64(&im, "ejecta", &[nej.len()], &nej)?;
-        ds_nd(
+        let inn = h5::dimension(&im, "impact", icell.len())?;
+        let ic = h5::dimension(&im, "component", 2)?;
+        var(&im, "cell", &icell, &[&inn], "1")?;
+        var(&im, "realization", &ireal, &[&inn], "1")?;
+        var(&im, "ejecta", &nej, &[&inn], "1")?;
+        var(
             &im,
             "rebound_velocity",
-            &[icell.len(), 2],
             &reb,
+            &[&inn, &ic],
             "sqrt(g D), [vx, vz]; NaN: no rebound",
         )?;
 
@@ -203,9 +197,10 @@ pub fn write<const D: usize>(
             attr_f64(&grp, "final_disturbed_width", t.last.width)?;
             attr_f64(&grp, "final_disturbed_depth", t.last.depth)?;
             let ejected: Vec<u64> = t.outcome.ejecta.iter().map(|e| e.grain as u64).collect();
-            ds_u64(&grp, "ejected_grains", &[ejected.len()], &ejected)?;
+            let pe = h5::dimension(&grp, "ejectum", ejected.len())?;
+            var(&grp, "ejected_grains", &ejected, &[&pe], "1")?;
             let times: Vec<f64> = t.outcome.ejecta.iter().map(|e| e.time).collect();
-            ds_f64(&grp, "ejection_time", &times, "s")?;
+            var(&grp, "ejection_time", &times, &[&pe], "s")?;
             attr_f64(
                 &grp,
                 "rebound_time",
@@ -215,17 +210,19 @@ pub fn write<const D: usize>(
                 continue; // the trace itself only of the drawn realization
             }
             let tr = &t.trace;
-            let nt = tr.times.len();
-            ds_f64(&grp, "time", &tr.times, "s")?;
-            ds_nd(&grp, "position", &[nt, tr.n_grains, D], &tr.positions, "m")?;
+            let pt = h5::coordinate(&grp, "time", &tr.times, "s", "time since release")?;
+            let pg = h5::dimension(&grp, "grain", tr.n_grains)?;
+            let pa = h5::dimension(&grp, "axis", D)?;
+            var(&grp, "position", &tr.positions, &[&pt, &pg, &pa], "m")?;
             let gi: Vec<u64> = tr.grains.iter().map(|&x| x as u64).collect();
-            ds_u64(&grp, "traced_grains", &[gi.len()], &gi)?;
-            ds_nd(&grp, "contact_force", &[nt, gi.len()], &tr.force, "N")?;
-            ds_nd(
+            let pk = h5::dimension(&grp, "traced", gi.len())?;
+            var(&grp, "traced_grains", &gi, &[&pk], "1")?;
+            var(&grp, "contact_force", &tr.force, &[&pt, &pk], "N")?;
+            var(
                 &grp,
                 "contact_force_direction",
-                &[nt, gi.len()],
                 &tr.direction,
+                &[&pt, &pk],
                 "deg from +x towards +z",
             )?;
         }
@@ -234,17 +231,17 @@ pub fn write<const D: usize>(
         if let Some(ft) = &r.forces {
             let grp = f.create_group("fig3")?;
             let tr = &ft.trace;
-            let nt = tr.times.len();
             attr_f64(&grp, "t_hit", ft.t_hit)?;
-            ds_f64(&grp, "time", &tr.times, "s")?;
+            let ft_t = h5::coordinate(&grp, "time", &tr.times, "s", "time since release")?;
             let gi: Vec<u64> = tr.grains.iter().map(|&x| x as u64).collect();
-            ds_u64(&grp, "traced_grains", &[gi.len()], &gi)?;
-            ds_nd(&grp, "contact_force", &[nt, gi.len()], &tr.force, "N")?;
-            ds_nd(
+            let fk = h5::dimension(&grp, "traced", gi.len())?;
+            var(&grp, "traced_grains", &gi, &[&fk], "1")?;
+            var(&grp, "contact_force", &tr.force, &[&ft_t, &fk], "N")?;
+            var(
                 &grp,
                 "contact_force_direction",
-                &[nt, gi.len()],
                 &tr.direction,
+                &[&ft_t, &fk],
                 "deg from +x towards +z",
             )?;
             attr_f64(
@@ -260,9 +257,12 @@ pub fn write<const D: usize>(
             let grp = f7.create_group(&format!("shields_{}", set.shields))?;
             attr_f64(&grp, "shields", set.shields)?;
             attr_f64(&grp, "angle", set.angle)?;
-            ds_f64(&grp, "speed_standardized", &set.speed, "1")?;
-            ds_f64(&grp, "angle_standardized", &set.angle_samples, "1")?;
-            ds_f64(&grp, "speed_cv", &set.speed_cv, "1")?;
+            let sn = h5::dimension(&grp, "speed_sample", set.speed.len())?;
+            let an = h5::dimension(&grp, "angle_sample", set.angle_samples.len())?;
+            let cn = h5::dimension(&grp, "speed_node", set.speed_cv.len())?;
+            var(&grp, "speed_standardized", &set.speed, &[&sn], "1")?;
+            var(&grp, "angle_standardized", &set.angle_samples, &[&an], "1")?;
+            var(&grp, "speed_cv", &set.speed_cv, &[&cn], "1")?;
             attr_f64(&grp, "ks_speed_exponential", set.ks_speed_exp)?;
             attr_f64(&grp, "ks_speed_uniform", set.ks_speed_uniform)?;
             attr_f64(&grp, "ks_angle_uniform", set.ks_angle_uniform)?;
