@@ -3,7 +3,8 @@
 //! and rebound angle against impact angle, number of ejecta against impact
 //! speed. Cells are markers with one-standard-error bars (the errors the
 //! fit weighted them with, `splash::fit::uncertainty`), laws are lines.
-//! Kept apart from `src/plot.rs` (its own small chart with error bars).
+//! Colours and axis extents from the plotting crate `plot`; the chart with
+//! error bars is its own (the crate has none yet).
 
 use std::path::Path;
 
@@ -12,17 +13,14 @@ use splash::fit::forms::Condition;
 use splash::fit::uncertainty;
 use splash::{CellStats, Quantity, SplashFit, SplashTable};
 
-/// Colours of the series (one per impact angle).
-const COLOURS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(23, 190, 207),
-    RGBColor(0, 0, 0),
-];
+/// Colour of series `j` (one per impact angle): the plotting crate's palette
+/// after its black, which draws the law over all angles ([`LAW`]).
+fn colour(j: usize) -> RGBColor {
+    let series = &plot::style::PALETTE[1..];
+    series[j % series.len()]
+}
+/// Colour of the law drawn over all angles.
+const LAW: RGBColor = plot::style::PALETTE[0];
 /// Points of a law's line.
 const LINE_POINTS: usize = 200;
 /// Marker radius and error-bar line width \[px\].
@@ -37,16 +35,13 @@ struct Series {
     line: Vec<(f64, f64)>,
 }
 
+/// The finite extent of `v` (the plotting crate's rule), `(0, 1)` when it
+/// is empty or a single value.
 fn extent(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = v
-        .filter(|x| x.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-            (a.min(x), b.max(x))
-        });
-    if !(lo.is_finite() && hi > lo) {
-        return (0.0, 1.0);
+    match plot::range::finite_extent(v) {
+        Some((lo, hi)) if hi > lo => (lo, hi),
+        _ => (0.0, 1.0),
     }
-    (lo, hi)
 }
 
 fn chart(
@@ -185,7 +180,7 @@ pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Re
     let mut series: Vec<Series> = (0..ax.angles.len())
         .map(|j| Series {
             label: format!("table, alpha = {} deg", ax.angles[j]),
-            colour: COLOURS[j % COLOURS.len()],
+            colour: colour(j),
             cells: cells_of(j)
                 .into_iter()
                 .map(|(v, s)| {
@@ -204,7 +199,7 @@ pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Re
         .collect();
     series.push(Series {
         label: "fit: P_inf (1 - exp(-(V - V_c)/V_r))".into(),
-        colour: COLOURS[7],
+        colour: LAW,
         cells: Vec::new(),
         line: grid(vlo, vhi, true)
             .into_iter()
@@ -226,7 +221,7 @@ pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Re
             let mut series: Vec<Series> = (0..ax.speeds.len())
                 .map(|i| Series {
                     label: format!("table, V = {}", ax.speeds[i]),
-                    colour: COLOURS[i % COLOURS.len()],
+                    colour: colour(i),
                     cells: (0..ax.angles.len())
                         .flat_map(|j| (0..ax.shields.len()).map(move |k| (j, k)))
                         .filter_map(|(j, k)| {
@@ -241,7 +236,7 @@ pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Re
                 .collect();
             series.push(Series {
                 label: law.into(),
-                colour: COLOURS[7],
+                colour: LAW,
                 cells: Vec::new(),
                 line: grid(alo, ahi, false)
                     .into_iter()
@@ -275,7 +270,7 @@ pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Re
     // N_ej(V): one series and one law (at each Shields number) per angle.
     let mut series = Vec::new();
     for j in 0..ax.angles.len() {
-        let colour = COLOURS[j % COLOURS.len()];
+        let colour = colour(j);
         let cells = cells_of(j)
             .into_iter()
             .zip((0..ax.speeds.len()).flat_map(|i| (0..ax.shields.len()).map(move |k| (i, k))))
