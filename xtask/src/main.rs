@@ -92,6 +92,21 @@ fn cargo(args: &[String]) -> ExitCode {
     }
 }
 
+/// The cargo command line of `cargo xtask run ARGS`: `aeolian run ARGS`.
+/// A leading `--` (`cargo xtask run -- --json`, which separates cargo's
+/// arguments from ours) is not passed on: `aeolian run` would refuse it.
+fn run_args(args: &[String]) -> Vec<String> {
+    let args = match args.first().map(String::as_str) {
+        Some("--") => &args[1..],
+        _ => args,
+    };
+    ["run", "--release", "--bin", "aeolian", "--", "run"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain(args.iter().cloned())
+        .collect()
+}
+
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     if args.is_empty() {
@@ -111,11 +126,26 @@ fn main() -> ExitCode {
     };
     match task.as_str() {
         "deps" => ExitCode::SUCCESS,
-        "run" => cargo(&to(&["run", "--release", "--bin", "aeolian", "--", "run"])),
+        "run" => cargo(&run_args(&args)),
         "test" => cargo(&to(&["test", "--workspace", "--release"])),
         other => {
             eprintln!("xtask: unknown task `{other}` (expected run, test or deps)");
             ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn run_passes_its_arguments_to_aeolian_run() {
+        let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        let tail = ["--", "run", "--json"];
+        for given in [s(&["--json"]), s(&["--", "--json"])] {
+            let a = run_args(&given);
+            assert_eq!(a[a.len() - 3..], s(&tail), "{given:?}");
         }
     }
 }
