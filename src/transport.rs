@@ -231,17 +231,7 @@ pub fn transport(
         threshold_error,
         fluid_threshold,
         states,
-        splash_source: match (problem.steady.splash, problem.steady.table_impacts) {
-            (steady::SplashSource::Table, k) if k > 0 => format!(
-                "{} (first {k} impacts per cell)",
-                problem.steady.splash.describe(&problem.steady.table)
-            ),
-            (steady::SplashSource::Fit, k) if k > 0 => format!(
-                "{} (refitted to the first {k} impacts per cell)",
-                problem.steady.splash.describe(&problem.steady.table)
-            ),
-            (s, _) => s.describe(&problem.steady.table),
-        },
+        splash_source: problem.steady.splash_description(),
         splash_spread: None,
         law_fits: vec![],
     };

@@ -136,6 +136,21 @@ impl Default for SteadyConfig {
 }
 
 impl SteadyConfig {
+    /// What a run reports as its splash (`splash_source`):
+    /// [`SplashSource::describe`] of `steady.table`, and, with
+    /// `steady.table_impacts` = k > 0, that only the first k impacts per
+    /// cell were used (for `fit`: refitted to them).
+    pub fn splash_description(&self) -> String {
+        let base = self.splash.describe(&self.table);
+        match (self.splash, self.table_impacts) {
+            (SplashSource::Table, k) if k > 0 => format!("{base} (first {k} impacts per cell)"),
+            (SplashSource::Fit, k) if k > 0 => {
+                format!("{base} (refitted to the first {k} impacts per cell)")
+            }
+            _ => base,
+        }
+    }
+
     /// Validate every field; errors name the field (`steady.<key>`).
     pub fn validate(&self) -> Result<(), ConfigError> {
         if self.splash.reads_table() && self.table.trim().is_empty() {
@@ -222,6 +237,29 @@ impl SteadyConfig {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_splash_description_says_how_many_impacts_were_used() {
+        let mut c = SteadyConfig {
+            table: "t.h5".into(),
+            ..SteadyConfig::default()
+        };
+        assert_eq!(c.splash_description(), "table:t.h5");
+        c.table_impacts = 8;
+        assert_eq!(
+            c.splash_description(),
+            "table:t.h5 (first 8 impacts per cell)"
+        );
+        c.splash = SplashSource::Fit;
+        assert_eq!(
+            c.splash_description(),
+            "fit:t.h5 (refitted to the first 8 impacts per cell)"
+        );
+        c.splash = SplashSource::Literature;
+        assert_eq!(
+            c.splash_description(),
+            "literature:Kok & Renno 2009 (COMSALT)"
+        );
+    }
     use super::*;
 
     #[test]
