@@ -78,7 +78,23 @@ pub fn provenance_fixed_time(cfg: &config::Config) -> aeolian_core::output::Prov
     p
 }
 
+/// Give SIGPIPE back its default action (terminate quietly). The Rust
+/// runtime ignores it, so that writing to a closed pipe
+/// (`aeolian run --json | head -1`) returns an error, on which `println!`
+/// panics; a command-line tool should end as `cat` does instead. The
+/// outputs that a kill could damage are written atomically (docs/hdf5.md),
+/// and stdout is only written after them.
+fn restore_default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in `main`, before any other thread exists;
+    // SIG_DFL is a valid disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> std::process::ExitCode {
+    restore_default_sigpipe();
     let cli = Cli::parse();
     match commands::dispatch(&cli.common, &cli.command) {
         Ok(()) => std::process::ExitCode::SUCCESS,

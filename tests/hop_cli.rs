@@ -149,3 +149,28 @@ fn trajectory_is_written_as_csv() {
     let last = rows.last().unwrap();
     assert!((last[1] / v["hop_length"].as_f64().unwrap() - 1.0).abs() < 1e-12 && last[2] == 0.0);
 }
+
+/// A reader that closes the pipe before the JSON is written
+/// (`aeolian hop --json | head -c 0`) ends the program quietly, by SIGPIPE as
+/// it ends `cat`, not with a panic ("failed printing to stdout") and exit
+/// code 101.
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_pipe_is_not_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let out_dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_aeolian"))
+        .args(["hop", "--u-star", "0.4", "--speed", "1", "--angle", "40", "--json", "--out"])
+        .arg(out_dir.path().join("hop.h5"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run aeolian");
+    drop(child.stdout.take()); // the reader goes away before any output
+    let out = child.wait_with_output().expect("wait for aeolian");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}: {stderr}", out.status);
+}
+
