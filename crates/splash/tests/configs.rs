@@ -85,3 +85,12 @@ fn the_3d_config_is_the_3d_tables() {
     assert_eq!(dem["dimension"].as_integer(), Some(3));
     assert_eq!(dem["restitution"].as_float(), Some(0.8188));
 }
+
+/// `configs/table_deep.toml` built `data/splash_table_deep.h5`: the wide2
+/// grid on a 12-layer bed (the bed-size study, docs/splash-validation.md).
+#[test]
+fn the_deep_config_is_the_deep_tables() {
+    let dem = config_built_table("configs/table_deep.toml", "data/splash_table_deep.h5");
+    assert_eq!(dem["bed"]["layers"].as_integer(), Some(12));
+    assert_eq!(dem["max_overlap"].as_float(), Some(0.1));
+}

@@ -67,3 +67,10 @@ fn slow_impacts_do_not_rebound(table: &str) {
     };
     assert!(mean_at(ax.speeds.len() - 1) > mean_at(0) + 0.3);
 }
+
+/// And on the deep-bed table (`configs/table_deep.toml`: the wide2 grid on
+/// a 12-layer bed).
+#[test]
+fn the_deep_tables_rebound_probability_falls_towards_zero_too() {
+    slow_impacts_do_not_rebound("data/splash_table_deep.h5");
+}
