@@ -161,7 +161,9 @@ fn a_closed_stdout_pipe_is_not_a_panic() {
     use std::process::Stdio;
     let out_dir = tempfile::tempdir().unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_aeolian"))
-        .args(["hop", "--u-star", "0.4", "--speed", "1", "--angle", "40", "--json", "--out"])
+        .args([
+            "hop", "--u-star", "0.4", "--speed", "1", "--angle", "40", "--json", "--out",
+        ])
         .arg(out_dir.path().join("hop.h5"))
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -171,6 +173,10 @@ fn a_closed_stdout_pipe_is_not_a_panic() {
     let out = child.wait_with_output().expect("wait for aeolian");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!stderr.contains("panicked"), "{stderr}");
-    assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}: {stderr}", out.status);
+    assert_eq!(
+        out.status.signal(),
+        Some(libc::SIGPIPE),
+        "{:?}: {stderr}",
+        out.status
+    );
 }
-
