@@ -1,15 +1,13 @@
 #!/usr/bin/env bash
 # The bed-size study of docs/splash-validation.md ("A bed too shallow for
-# its splash"): the splash
-# statistics of `aeolian splash-validation` (100 impacts per condition over
-# 4 beds) on the tables' beds and on beds twice as wide and twice as deep,
-# in 2D (configs/table_wide.toml's DEM: 40 D x 6 layers) and in 3D
-# (configs/table_3d.toml's: 20 x 8 D x 5 layers; twice as deep only, at the
-# two conditions where depth matters in 2D), and in 2D beds 18 and 24
-# layers deep. MODEL.md section 1: the
-# splash bed must be wide and deep enough that the result does not depend
-# on its size. Prints one table per dimension (JSON and plots in
-# out/bedsize/<dim>-<width>x<layers>/).
+# its splash"); MODEL.md section 1: the splash bed must be wide and deep
+# enough that the result does not depend on its size. The statistics of
+# `aeolian splash-validation` (100 impacts per condition over 4 beds):
+# * 2D, configs/table_wide.toml's DEM: its 40 D x 6-layer bed, twice as
+#   wide, twice as deep, both, and 18 and 24 layers deep;
+# * 3D, configs/table_3d.toml's DEM: its 20 x 8 D x 5-layer bed and twice as
+#   deep, at the two conditions where depth matters in 2D.
+# Prints one table per dimension (JSON and plots in out/bedsize/<dim>-<bed>/).
 #
 #   bash scripts/bed_size_study.sh [aeolian binary] [2d|3d|both] [impacts]
 set -euo pipefail
@@ -18,20 +16,22 @@ which=${2:-both}
 impacts=${3:-100}
 out=out/bedsize
 mkdir -p "$out"
-run2d() { # width layers
-    local dir="$out/2d-$1x$2"
+# one splash-validation run into $out/<name>, skipped when it is done:
+# run NAME CONFIG ANGLES SPEEDS [--set KEY=VALUE ...]
+run() {
+    local dir="$out/$1" config=$2 angles=$3 speeds=$4
+    shift 4
     [ -f "$dir/validation.json" ] && return 0
-    "$bin" splash-validation --config configs/table_wide.toml --impacts "$impacts" --beds 4 \
-        --angles 10,40,90 --speeds 5,10,40 \
-        --set dem.bed.width="$1" --set dem.bed.layers="$2" --out "$dir" > "$dir.log" 2>&1
+    "$bin" splash-validation --config "$config" --impacts "$impacts" --beds 4 \
+        --angles "$angles" --speeds "$speeds" "$@" --out "$dir" > "$dir.log" 2>&1
+}
+run2d() { # width layers
+    run "2d-$1x$2" configs/table_wide.toml 10,40,90 5,10,40 \
+        --set dem.bed.width="$1" --set dem.bed.layers="$2"
 }
 run3d() { # width span layers
-    local dir="$out/3d-$1x$2x$3"
-    [ -f "$dir/validation.json" ] && return 0
-    "$bin" splash-validation --config configs/table_3d.toml --impacts "$impacts" --beds 4 \
-        --angles 90 --speeds 40 \
-        --set dem.bed.width="$1" --set dem.bed.span="$2" --set dem.bed.layers="$3" \
-        --out "$dir" > "$dir.log" 2>&1
+    run "3d-$1x$2x$3" configs/table_3d.toml 90 40 \
+        --set dem.bed.width="$1" --set dem.bed.span="$2" --set dem.bed.layers="$3"
 }
 if [ "$which" != 3d ]; then
     run2d 40 6; run2d 80 6; run2d 40 12; run2d 80 12; run2d 40 18; run2d 40 24

@@ -81,9 +81,9 @@ pub fn provenance_fixed_time(cfg: &config::Config) -> aeolian_core::output::Prov
 /// Give SIGPIPE back its default action (terminate quietly). The Rust
 /// runtime ignores it, so that writing to a closed pipe
 /// (`aeolian run --json | head -1`) returns an error, on which `println!`
-/// panics; a command-line tool should end as `cat` does instead. The
-/// outputs that a kill could damage are written atomically (docs/hdf5.md),
-/// and stdout is only written after them.
+/// panics; a command-line tool should end as `cat` does instead. Result
+/// files are written atomically (docs/hdf5.md), so the signal cannot leave
+/// one half-written.
 fn restore_default_sigpipe() {
     #[cfg(unix)]
     // SAFETY: called first thing in `main`, before any other thread exists;
