@@ -38,6 +38,9 @@ pub struct Neighbours<const D: usize> {
     pub(crate) skin: f64,
     /// Radius of the shielding neighbourhood \[m\].
     pub(crate) shielding_radius: f64,
+    /// Whether the last build computed the shielding factors (it does only
+    /// when asked: without a wind on the bed nothing reads them).
+    pub(crate) shielded: bool,
 }
 
 impl<const D: usize> Neighbours<D> {
@@ -50,6 +53,7 @@ impl<const D: usize> Neighbours<D> {
             rebuilds: 0,
             skin,
             shielding_radius,
+            shielded: false,
         }
     }
 
@@ -91,11 +95,15 @@ impl<const D: usize> Neighbours<D> {
         self.need_rebuild = true;
     }
 
-    /// Rebuild the Verlet list and the shielding factors on a periodic cell grid.
+    /// Rebuild the Verlet list on a periodic cell grid, and with `shield` the
+    /// shielding factors of the mobile grains (the bed drag and lift are their
+    /// only readers: without a wind on the bed the search skips the wider
+    /// shielding neighbourhood; the pair list is the same either way).
     #[inline(never)]
     #[allow(clippy::needless_range_loop)] // index loops over several arrays
-    pub(crate) fn rebuild(&mut self, g: &mut Grains<D>, period: [f64; 2]) {
+    pub(crate) fn rebuild(&mut self, g: &mut Grains<D>, period: [f64; 2], shield: bool) {
         self.rebuilds += 1;
+        self.shielded = shield;
         let n = g.len();
         let np = D - 1;
         // wrap periodic coordinates into [0, L)
@@ -113,8 +121,12 @@ impl<const D: usize> Neighbours<D> {
         // cells at least a contact cutoff wide and at least half the shielding
         // radius; the shielding neighbourhood then spans `reach` (<= 2) cells
         // each way, fewer candidates than cells as wide as the shielding radius
-        let cell = contact_cut.max(0.5 * self.shielding_radius);
-        let reach = ((self.shielding_radius / cell).ceil() as i64).max(1);
+        let (cell, reach) = if shield {
+            let cell = contact_cut.max(0.5 * self.shielding_radius);
+            (cell, ((self.shielding_radius / cell).ceil() as i64).max(1))
+        } else {
+            (contact_cut, 1)
+        };
         let mut ncell = [1usize; 3];
         for a in 0..np {
             ncell[a] = ((period[a] / cell).floor() as usize).max(1);
@@ -258,7 +270,7 @@ impl<const D: usize> Neighbours<D> {
                     }
                     d += sh;
                     let r2 = d.norm_squared();
-                    if r2 < shield2 {
+                    if shield && r2 < shield2 {
                         near.push((j, sh));
                     }
                     let cut = g.radius[i] + g.radius[j] + self.skin;
@@ -287,7 +299,7 @@ impl<const D: usize> Neighbours<D> {
                     xi_roll,
                 });
             }
-            if g.mobile(i) {
+            if shield && g.mobile(i) {
                 let (ed, el) = shielding_of(g, i, &near, &mut scratch);
                 g.eps_drag[i] = ed;
                 g.eps_lift[i] = el;

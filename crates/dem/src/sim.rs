@@ -227,7 +227,8 @@ impl<const D: usize> Sim<D> {
         &self.g.contacts
     }
     /// Shielding factors `(eps_D, eps_L)` of grain `i` from the last
-    /// neighbour-list build.
+    /// neighbour-list build under a wind on the bed (`u* > 0`; builds without
+    /// one leave them as they were).
     pub fn shielding(&self, i: usize) -> (f64, f64) {
         (self.g.eps_drag[i], self.g.eps_lift[i])
     }
@@ -291,9 +292,18 @@ impl<const D: usize> Sim<D> {
     pub fn wind(&self) -> Option<Wind> {
         self.wind
     }
-    /// Set the wind.
+    /// Set the wind. A wind on the bed needs the shielding factors: if the
+    /// last neighbour-list build went without them, the next step rebuilds.
     pub fn set_wind(&mut self, w: Option<Wind>) {
         self.wind = w;
+        if self.wind_on_bed() && !self.nbr.shielded {
+            self.nbr.need_rebuild = true;
+        }
+    }
+    /// Whether a wind shears the bed (`u* > 0`): the only case in which the
+    /// bed drag and lift, and so the shielding factors, are not zero.
+    fn wind_on_bed(&self) -> bool {
+        self.wind.is_some_and(|w| w.u_star > 0.0)
     }
     /// Simulated time \[s\].
     pub fn time(&self) -> f64 {
@@ -312,7 +322,8 @@ impl<const D: usize> Sim<D> {
     /// velocities.
     fn compute_forces(&mut self) {
         if self.nbr.need_rebuild {
-            self.nbr.rebuild(&mut self.g, self.period);
+            let shield = self.wind_on_bed();
+            self.nbr.rebuild(&mut self.g, self.period, shield);
         }
         let zk = up::<D>();
         let n = self.g.len();
@@ -520,9 +531,9 @@ impl<const D: usize> Sim<D> {
     /// One pass over the mobile grains: with `CLOSE`, the closing half kick
     /// of the current step and its contact bookkeeping (and the clock
     /// advances); with `OPEN`, the opening half kick and the drift of the
-    /// next step, with the skin and finiteness checks. A non-finite grain
-    /// stops the opening part there (the grains after it only get the
-    /// closing part, as a step-by-step run would leave them).
+    /// next step, with the skin and finiteness checks. The checks only set
+    /// flags (no branch inside the pass); a non-finite grain is named after
+    /// it: the first mobile grain whose displacement is not finite.
     fn kicks<K: Dim<D>, const CLOSE: bool, const OPEN: bool>(&mut self) -> Result<(), Unstable> {
         let (close, open) = (CLOSE, OPEN);
         let h = 0.5 * self.dt;
@@ -534,7 +545,7 @@ impl<const D: usize> Sim<D> {
             self.steps += 1;
         }
         let mut rebuild = self.nbr.need_rebuild;
-        let mut failed = None;
+        let mut bad = false;
         {
             // slices of one length: the loop below runs without bounds checks
             let g = &mut self.g;
@@ -562,27 +573,27 @@ impl<const D: usize> Sim<D> {
                         had_contact[i] = true;
                     }
                 }
-                if !open || failed.is_some() {
+                if !open {
                     continue;
                 }
                 vel[i] += force[i] * (inv_t[i] * h);
                 K::kick(&mut omega[i], &torque[i], inv_r[i] * h);
                 pos[i] += vel[i] * dt;
                 let moved = (pos[i] - ref_pos[i]).norm_squared();
-                // non-finite first: an infinite displacement also exceeds the skin,
-                // and a neighbour-list build on it would size the cell grid from
-                // an infinite height
-                if !moved.is_finite() {
-                    failed = Some(i);
-                    if !close {
-                        break;
-                    }
-                } else if moved > half_skin2 {
-                    rebuild = true;
-                }
+                // an infinite displacement also exceeds the skin: the error
+                // below comes first, so no neighbour-list build sizes its
+                // cell grid from an infinite height
+                bad |= !moved.is_finite();
+                rebuild |= moved > half_skin2;
             }
         }
-        if let Some(i) = failed {
+        if bad {
+            let g = &self.g;
+            let i = (0..n)
+                .find(|&i| {
+                    g.mobile(i) && !(g.pos[i] - self.nbr.ref_pos[i]).norm_squared().is_finite()
+                })
+                .expect("a non-finite displacement was seen");
             return Err(Unstable::NotFinite {
                 step: self.steps,
                 time: self.time,

@@ -138,6 +138,33 @@ fn add(sim: &mut Sim<2>, p: &Physics, x: f64, z: f64, fixed: bool) -> usize {
 /// Overlap of a resting contact in the configurations below [D].
 const REST_OVERLAP: f64 = 1e-4;
 
+/// Windless builds skip the shielding search; a wind on the bed set after
+/// them rebuilds the list, and its factors are those of a run that had the
+/// wind from the start.
+#[test]
+fn a_wind_set_after_a_windless_build_gets_its_shielding() {
+    let p = Physics::default();
+    let cfg = small(20.0, 6);
+    let bed = &prepare_many::<2>(&cfg, &p, SEED, 1).unwrap()[0];
+    let rp = run_params(&cfg, &p).unwrap();
+    let w = wind(&cfg, &p, 0.05, bed.surface);
+    let mut late = sim_from_bed(bed, &cfg, &p, &rp, false);
+    late.init_forces();
+    let rebuilds = late.rebuilds();
+    late.set_wind(Some(w));
+    late.init_forces();
+    assert_eq!(late.rebuilds(), rebuilds + 1, "the wind forces a rebuild");
+    let mut early = sim_from_bed(bed, &cfg, &p, &rp, false);
+    early.set_wind(Some(w));
+    early.init_forces();
+    let mut exposed = 0;
+    for i in 0..early.len() {
+        assert_eq!(late.shielding(i), early.shielding(i), "grain {i}");
+        exposed += usize::from(early.shielding(i).0 > 0.0);
+    }
+    assert!(exposed > 0, "some grains feel the wind");
+}
+
 #[test]
 fn shielding_factors_inside_a_run() {
     let p = Physics::default();
