@@ -9,28 +9,38 @@
 # saltation impact speed: the replicas' spread). Prints the comparison table
 # (JSON in out/doubling/).
 #
-#   bash scripts/doubling_study.sh [aeolian binary] [replicas] [table]
+#   bash scripts/doubling_study.sh [aeolian binary] [replicas] [table] [config] [impacts]
+#
+# `config` (default: the built-in one) must have the table's physics and
+# dimension (a 3D table: its own config); `impacts` lists the first-k
+# subsets to run, 0 meaning all (default "8 16 0", for 32-impact tables;
+# "8 0" for a 16-impact table).
 set -euo pipefail
 bin=${1:-target/release/aeolian}
 reps=${2:-8}
 table=${3:-data/splash_table_wide.h5}
+config=${4:-}
+ks=${5:-8 16 0}
 out=out/doubling
 mkdir -p "$out"
-for k in 8 16 0; do
-    "$bin" run --set steady.table="$table" --set steady.table_impacts=$k --set steady.splash_replicas=$reps \
+cfg_args=()
+if [ -n "$config" ]; then cfg_args=(--config "$config"); fi
+for k in $ks; do
+    "$bin" run "${cfg_args[@]}" --set steady.table="$table" --set steady.table_impacts=$k --set steady.splash_replicas=$reps \
         --out "$out/k$k" --json > "$out/k$k.json"
 done
-python3 - "$out" <<'PY'
+python3 - "$out" $ks <<'PY'
 import json, sys, math
 out = sys.argv[1]
-runs = {k: json.load(open(f"{out}/k{k}.json")) for k in (8, 16, 0)}
-name = {8: "8", 16: "16", 0: "32 (all)"}
+ks = [int(k) for k in sys.argv[2:]]
+runs = {k: json.load(open(f"{out}/k{k}.json")) for k in ks}
+name = {k: (str(k) if k else "all") for k in ks}
 def f(x, e=None, p=4):
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "-"
     return f"{x:.{p}g}" if e is None else f"{x:.{p}g} +- {e:.2g}"
-print("| impacts per cell | u*_it [m/s] | " + " | ".join(f"Q({u}) [kg/m/s]" for u in runs[0]["u_star"]) + " |")
-print("|---" * (2 + len(runs[0]["u_star"])) + "|")
+print("| impacts per cell | u*_it [m/s] | " + " | ".join(f"Q({u}) [kg/m/s]" for u in runs[ks[-1]]["u_star"]) + " |")
+print("|---" * (2 + len(runs[ks[-1]]["u_star"])) + "|")
 for k, r in runs.items():
     th = f(r["impact_threshold"], r["impact_threshold_error"])
     qs = [f(q, e, 3) for q, e in zip(r["Q"], r["Q_error"])]
