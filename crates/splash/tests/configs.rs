@@ -94,3 +94,15 @@ fn the_deep_config_is_the_deep_tables() {
     assert_eq!(dem["bed"]["layers"].as_integer(), Some(12));
     assert_eq!(dem["max_overlap"].as_float(), Some(0.1));
 }
+
+/// `configs/table_3d_wide.toml` built `data/splash_table_3d_wide.h5`: the 3D
+/// DEM of `configs/table_3d.toml` on the wide2 grid (its 160 sqrt(gD) node,
+/// hence the raised stability limit).
+#[test]
+fn the_3d_wide_config_is_the_3d_wide_tables() {
+    let dem = config_built_table("configs/table_3d_wide.toml", "data/splash_table_3d_wide.h5");
+    assert_eq!(dem["dimension"].as_integer(), Some(3));
+    assert_eq!(dem["restitution"].as_float(), Some(0.8188));
+    assert_eq!(dem["bed"]["layers"].as_integer(), Some(5));
+    assert_eq!(dem["max_overlap"].as_float(), Some(0.1));
+}

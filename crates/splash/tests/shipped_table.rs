@@ -74,3 +74,9 @@ fn slow_impacts_do_not_rebound(table: &str) {
 fn the_deep_tables_rebound_probability_falls_towards_zero_too() {
     slow_impacts_do_not_rebound("data/splash_table_deep.h5");
 }
+
+/// And on the 3D table of the extended grid (`configs/table_3d_wide.toml`).
+#[test]
+fn the_3d_wide_tables_rebound_probability_falls_towards_zero_too() {
+    slow_impacts_do_not_rebound("data/splash_table_3d_wide.h5");
+}
