@@ -26,7 +26,7 @@ impl Truth {
     const TH_SD: f64 = 12.0;
     const N: [f64; 6] = [0.015, 5.0, 0.5, 10.0, 1.3, 0.6]; // a, V_0, c, k, q, w
     const N_THETA: f64 = 0.1; // negative binomial: var = N + theta N^2
-    const V: [f64; 2] = [3.0, 0.2]; // v_0, p
+    const V: [f64; 3] = [3.0, 0.2, -0.3]; // v_0, p, c: v_ej = v_0 V^p (1 + c sin alpha)
     const V_CV2: f64 = 0.25;
     const A: [f64; 2] = [60.0, 0.3]; // d, r: theta_ej = 90 - d V^-r cos(alpha)
     const A_SD: f64 = 20.0;
@@ -52,8 +52,8 @@ impl Truth {
         let [a, v0, c, k, q, w] = Self::N;
         a * (v - v0 * (1.0 + w * s)).max(0.0).powf(q) * (1.0 + c * s) * (1.0 + k * t)
     }
-    fn v_ej(v: f64) -> f64 {
-        Self::V[0] * v.powf(Self::V[1])
+    fn v_ej(v: f64, s: f64) -> f64 {
+        Self::V[0] * v.powf(Self::V[1]) * (1.0 + Self::V[2] * s)
     }
 
     /// One impact at `(v, alpha, tau*)`.
@@ -78,7 +78,7 @@ impl Truth {
         } else {
             0
         };
-        let m = Self::v_ej(v);
+        let m = Self::v_ej(v, s);
         let s2 = (1.0 + Self::V_CV2).ln();
         let ln = LogNormal::new(m.ln() - 0.5 * s2, s2.sqrt()).unwrap();
         let theta_ej = 90.0 - Self::A[0] * v.powf(-Self::A[1]) * alpha.to_radians().cos();
@@ -127,15 +127,16 @@ fn fit_recovers_known_laws_from_independent_synthetic_cells() {
     let truth: [(Quantity, Vec<f64>); 11] = [
         (Quantity::ReboundProbability, Truth::P.to_vec()),
         (Quantity::RestitutionMean, Truth::E.to_vec()),
-        (Quantity::RestitutionVar, vec![Truth::E_SD.powi(2)]),
+        // Taylor's law c m^k with k = 0: the constant variance
+        (Quantity::RestitutionVar, vec![Truth::E_SD.powi(2), 0.0]),
         (Quantity::ReboundAngleMean, Truth::TH.to_vec()),
-        (Quantity::ReboundAngleVar, vec![Truth::TH_SD.powi(2)]),
+        (Quantity::ReboundAngleVar, vec![Truth::TH_SD.powi(2), 0.0]),
         (Quantity::EjectaMean, Truth::N.to_vec()),
         (Quantity::EjectaVar, vec![Truth::N_THETA]),
         (Quantity::EjectionSpeedMean, Truth::V.to_vec()),
         (Quantity::EjectionSpeedVar, vec![Truth::V_CV2]),
         (Quantity::EjectionAngleMean, Truth::A.to_vec()),
-        (Quantity::EjectionAngleVar, vec![Truth::A_SD.powi(2)]),
+        (Quantity::EjectionAngleVar, vec![Truth::A_SD.powi(2), 0.0]),
     ];
     for (q, want) in truth {
         let law = fit.law(q);
@@ -288,26 +289,24 @@ fn wide2_path() -> std::path::PathBuf {
 /// Shields numbers): `chi^2 / dof` of every law below its stated bound
 /// (what the fit gives there, docs/splash-validation.md "The fitted splash
 /// law", with a margin of about 30 %: the bounds fail if a change of the
-/// forms or of the error model makes a law describe the cells worse). The
-/// means of the restitution, rebound angle, number of ejecta and ejection
-/// angle and the rebound probability are within 3.3; the remaining misfits
-/// (stated in the docs) are the variances, whose forms have no angle or
-/// speed dependence, and the ejection speed's angle dependence. No
+/// forms or of the error model makes a law describe the cells worse). All
+/// laws but three are below 3; the stated exceptions are the count's
+/// variance (4.3), the ejection speed (4.0) and its variance (8.0). No
 /// parameter value is hard-coded.
 #[test]
 fn fit_of_the_wide2_table_has_its_stated_chi2_per_dof() {
     let bounds = [
         (Quantity::ReboundProbability, 3.0),
-        (Quantity::RestitutionMean, 1.4),
-        (Quantity::RestitutionVar, 5.6),
-        (Quantity::ReboundAngleMean, 2.1),
-        (Quantity::ReboundAngleVar, 7.3),
-        (Quantity::EjectaMean, 3.3),
+        (Quantity::RestitutionMean, 1.3),
+        (Quantity::RestitutionVar, 2.9),
+        (Quantity::ReboundAngleMean, 2.0),
+        (Quantity::ReboundAngleVar, 3.0),
+        (Quantity::EjectaMean, 3.0),
         (Quantity::EjectaVar, 5.6),
-        (Quantity::EjectionSpeedMean, 5.6),
-        (Quantity::EjectionSpeedVar, 11.8),
-        (Quantity::EjectionAngleMean, 1.8),
-        (Quantity::EjectionAngleVar, 4.6),
+        (Quantity::EjectionSpeedMean, 5.3),
+        (Quantity::EjectionSpeedVar, 10.5),
+        (Quantity::EjectionAngleMean, 2.2),
+        (Quantity::EjectionAngleVar, 2.5),
     ];
     let table = SplashTable::read_hdf5(&wide2_path()).unwrap();
     let fit = fit_table(&table).unwrap();
@@ -349,6 +348,52 @@ fn fit_of_the_wide2_table_has_its_stated_chi2_per_dof() {
         p(6.0),
         p(90.0)
     );
+}
+
+fn deep_path() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/splash_table_deep.h5")
+}
+
+/// The deep-bed 32-impact table data/splash_table_deep.h5 (the grid of
+/// wide2): every law below `chi^2 / dof = 3` (the bound of the shipped
+/// table's test) but the two stated exceptions, the count's variance (4.0)
+/// and the ejection speed's variance (6.8), which stay below a bound about
+/// 30 % above them (docs/splash-validation.md "The fitted splash law");
+/// the restitution's spread falls and the rebound angle's grows with the
+/// impact angle (Taylor's law of their means).
+#[test]
+fn fit_of_the_deep_table_reproduces_its_cells() {
+    let table = SplashTable::read_hdf5(&deep_path()).unwrap();
+    let fit = fit_table(&table).unwrap();
+    for law in fit.laws() {
+        let bound = match law.quantity {
+            Quantity::EjectaVar => 5.2,
+            Quantity::EjectionSpeedVar => 8.8,
+            _ => 3.0,
+        };
+        println!(
+            "{:22} chi2/dof {:.2} ({} dof) bound {bound}",
+            law.quantity.name(),
+            law.chi2_per_dof,
+            law.dof
+        );
+        assert!(
+            law.chi2_per_dof < bound,
+            "{}: chi2/dof {} above its bound {bound}",
+            law.quantity.name(),
+            law.chi2_per_dof
+        );
+    }
+    let x = |angle_deg| Condition {
+        speed: 40.0,
+        angle_deg,
+        shields: 0.0,
+    };
+    let v = |q, a| fit.value(q, &x(a));
+    assert!(v(Quantity::RestitutionVar, 90.0) < v(Quantity::RestitutionVar, 6.0));
+    assert!(v(Quantity::ReboundAngleVar, 90.0) > v(Quantity::ReboundAngleVar, 6.0));
+    // the ejecta of steep impacts are slower
+    assert!(v(Quantity::EjectionSpeedMean, 90.0) < v(Quantity::EjectionSpeedMean, 6.0));
 }
 
 /// The fit written with the table reads back equal; the table part is

@@ -1,12 +1,14 @@
 //! The functional forms of the fitted splash law, each from the literature
-//! (or, where none exists, the simplest positive form, said so).
+//! (or, where none exists, from a stated physical argument).
 //!
 //! A form maps parameters `p` and an impact condition `(V, alpha, tau*)`
 //! (`V` in `sqrt(g D)`, `alpha` in degrees below horizontal) to the value of
-//! one cell statistic. Variance forms multiply a **base**, the fitted mean
-//! law at the same condition (1, the mean, or the mean squared), so that a
-//! variance law is evaluated as `form(p, x) * base(x)`; the negative
-//! binomial adds the mean, `mean + form(p, x) * mean^2` ([`Form::variance`]).
+//! one cell statistic. A variance law is evaluated at the fitted mean law
+//! `m` of its statistic at the same condition ([`Form::variance`]): most
+//! variance forms multiply a **base** (1, the mean, or the mean squared),
+//! `form(p, x) * base(x)`; the negative binomial adds the mean, `mean +
+//! form(p, x) * mean^2`; Taylor's power law is `c m^k`
+//! ([`Form::PowerOfMean`]).
 //!
 //! Forms are kept loadable once stored (a fit written by an older version
 //! reads back with its forms): [`Form::AndersonHaffOnset`],
@@ -14,8 +16,11 @@
 //! [`Form::Constant`] as an ejection-angle mean were the first forms;
 //! [`super::fit_table`] now fits [`Form::AndersonHaffReboundSpeed`],
 //! [`Form::PowerOnsetEjecta`], [`Form::NegativeBinomialVariance`] and
-//! [`Form::NormalSymmetricAngle`] in their place (docs/splash-validation.md,
-//! "The fitted splash law").
+//! [`Form::NormalSymmetricAngle`] in their place, [`Form::PowerLawAngle`]
+//! for the ejection speed in place of [`Form::PowerLaw`], and
+//! [`Form::PowerOfMean`] for the restitution, rebound-angle and
+//! ejection-angle variances in place of [`Form::Constant`]
+//! (docs/splash-validation.md, "The fitted splash law").
 
 /// One impact condition of the table: speed `V / sqrt(g D)`, angle below
 /// horizontal \[deg\], bed Shields number \[-\].
@@ -35,6 +40,11 @@ impl Condition {
 /// Smallest speed scale the rebound-probability form accepts \[sqrt(g D)\]
 /// (keeps `exp(-(V - V_c)/V_r)` finite while the fit explores).
 const MIN_SPEED_SCALE: f64 = 1e-6;
+
+/// Smallest mean a power-of-the-mean variance is evaluated at (a mean law
+/// at or below 0 far outside the grid gives a small positive variance,
+/// never a NaN).
+const MIN_MEAN: f64 = 1e-6;
 
 /// A functional form (module docs). The names are stored in the HDF5 `fit`
 /// group (`form` attribute) and must stay stable.
@@ -112,6 +122,16 @@ pub enum Form {
     /// of Beladjine et al. (2007)'s weak dependence; `p > 0` the growth
     /// Ammi et al. (2009, Granular Matter 11) report at higher speeds.
     PowerLaw,
+    /// `v_ej = v_0 V^p (1 + c sin alpha)`; parameters `[v_0, p, c]`.
+    /// [`Form::PowerLaw`] with the angle factor of [`Form::LinearOnsetEjecta`]
+    /// (`c = 0` is the power law). Physical: a grazing impact hands its
+    /// horizontal momentum to the surface grains it ploughs out, which leave
+    /// faster; a steep one pushes into the packing and spends more of its
+    /// energy there, so that the ejecta of steep impacts are slower at the
+    /// same `V` (`c < 0`). Comola & Lehning (2017) derive the ejection speed
+    /// from the balance of the impact's energy and momentum, which is where
+    /// its angle enters.
+    PowerLawAngle,
     /// A constant `[c]` (a mean: Kok & Renno (2009)'s ejection angle, an
     /// exponential law of mean 50 deg independent of the impact; a variance:
     /// no published form, the simplest one).
@@ -133,6 +153,22 @@ pub enum Form {
     /// variation `sqrt(k)`, as for the log-normal ejection speeds of
     /// Beladjine et al. (2007) and Ho et al. (2012, Phys. Rev. E 85).
     ProportionalToMeanSquared,
+    /// `var = c m^k`; parameters `[c, k]` (`c` in the variance's units over
+    /// the mean's to the `k`), `m` the fitted mean law at the condition:
+    /// Taylor's power law of the variance (Taylor 1961, Nature 189, 732;
+    /// the power variance function of generalised linear models, McCullagh
+    /// & Nelder 1989, Generalized Linear Models, sec. 9.2.4). `k = 0` is
+    /// [`Form::Constant`], `k = 1` [`Form::ProportionalToMean`], `k = 2` a
+    /// constant coefficient of variation
+    /// ([`Form::ProportionalToMeanSquared`]). Physical reading, for the
+    /// statistics it is fitted to: the spread of the restitution shrinks
+    /// with the mean restitution (a steep impact loses most of its speed,
+    /// and what is left varies less), the rebound and ejection angles'
+    /// spreads grow with their means (a grazing impact sends the rebound
+    /// and the ejecta forward, in a narrow fan; a normal one splashes
+    /// symmetrically about the vertical, over a wide one). One parameter
+    /// more than the constant variance.
+    PowerOfMean,
 }
 
 /// What a form's value is multiplied by.
@@ -179,10 +215,12 @@ impl Form {
             Form::PowerOnsetEjecta => "power_onset_ejecta",
             Form::NormalSymmetricAngle => "normal_symmetric_angle",
             Form::PowerLaw => "power_law",
+            Form::PowerLawAngle => "power_law_angle",
             Form::Constant => "constant",
             Form::ProportionalToMean => "proportional_to_mean",
             Form::ProportionalToMeanSquared => "proportional_to_mean_squared",
             Form::NegativeBinomialVariance => "negative_binomial_variance",
+            Form::PowerOfMean => "power_of_mean",
         }
     }
 
@@ -203,10 +241,12 @@ impl Form {
             }
             Form::NormalSymmetricAngle => "90 - d V^(-r) cos(alpha) [deg]",
             Form::PowerLaw => "v_0 V^p",
+            Form::PowerLawAngle => "v_0 V^p (1 + c sin alpha)",
             Form::Constant => "c",
             Form::ProportionalToMean => "phi * mean",
             Form::ProportionalToMeanSquared => "k * mean^2",
             Form::NegativeBinomialVariance => "mean + theta * mean^2",
+            Form::PowerOfMean => "c * mean^k",
         }
     }
 
@@ -234,6 +274,9 @@ impl Form {
             Form::PowerLaw => {
                 "Kok & Renno (2009) and Beladjine et al. (2007): p = 0 (independent of V)"
             }
+            Form::PowerLawAngle => {
+                "power law in V (Kok & Renno 2009: p = 0); angle factor: physical (a grazing impact ploughs faster grains out), Comola & Lehning (2017) momentum balance"
+            }
             Form::Constant => "Kok & Renno (2009) for the ejection angle; a variance: none",
             Form::ProportionalToMean => "quasi-Poisson count (Kok & Renno 2009: Poisson)",
             Form::NegativeBinomialVariance => {
@@ -241,6 +284,9 @@ impl Form {
             }
             Form::ProportionalToMeanSquared => {
                 "constant coefficient of variation (log-normal speeds, Beladjine et al. 2007)"
+            }
+            Form::PowerOfMean => {
+                "Taylor's power law of the variance (Taylor 1961, Nature 189; McCullagh & Nelder 1989, sec. 9.2.4)"
             }
         }
     }
@@ -256,10 +302,12 @@ impl Form {
             Form::BeladjineReboundAngle { .. } => &["c", "d"],
             Form::LinearOnsetEjecta => &["a", "V_0", "c", "k"],
             Form::PowerLaw => &["v_0", "p"],
+            Form::PowerLawAngle => &["v_0", "p", "c"],
             Form::Constant => &["c"],
             Form::ProportionalToMean => &["phi"],
             Form::ProportionalToMeanSquared => &["k"],
             Form::NegativeBinomialVariance => &["theta"],
+            Form::PowerOfMean => &["c", "k"],
         }
     }
 
@@ -276,8 +324,13 @@ impl Form {
     /// A variance law's value at the mean `m`: `offset + value * scale`
     /// ([`Base::offset_scale`]).
     pub fn variance(&self, p: &[f64], x: &Condition, m: f64) -> f64 {
-        let (offset, scale) = self.base().offset_scale(m);
-        offset + self.value(p, x) * scale
+        match *self {
+            Form::PowerOfMean => p[0] * m.max(MIN_MEAN).powf(p[1]),
+            _ => {
+                let (offset, scale) = self.base().offset_scale(m);
+                offset + self.value(p, x) * scale
+            }
+        }
     }
 
     /// What the value is multiplied by.
@@ -337,10 +390,14 @@ impl Form {
                     * (1.0 + p[3] * x.shields)
             }
             Form::PowerLaw => p[0] * x.speed.max(0.0).powf(p[1]),
+            Form::PowerLawAngle => {
+                p[0] * x.speed.max(0.0).powf(p[1]) * (1.0 + p[2] * x.sin_alpha())
+            }
             Form::Constant
             | Form::ProportionalToMean
             | Form::ProportionalToMeanSquared
-            | Form::NegativeBinomialVariance => p[0],
+            | Form::NegativeBinomialVariance
+            | Form::PowerOfMean => p[0],
         }
     }
 
@@ -371,10 +428,12 @@ impl Form {
             }
             "linear_onset_ejecta" => Form::LinearOnsetEjecta,
             "power_law" => Form::PowerLaw,
+            "power_law_angle" => Form::PowerLawAngle,
             "constant" => Form::Constant,
             "proportional_to_mean" => Form::ProportionalToMean,
             "proportional_to_mean_squared" => Form::ProportionalToMeanSquared,
             "negative_binomial_variance" => Form::NegativeBinomialVariance,
+            "power_of_mean" => Form::PowerOfMean,
             _ => return None,
         })
     }
@@ -442,6 +501,27 @@ mod tests {
         assert!((t - 90.0).abs() < 1e-12, "{t}");
         // 2 * 16^0.25 = 4
         assert!((Form::PowerLaw.value(&[2.0, 0.25], &at(16.0, 0.0, 0.0)) - 4.0).abs() < 1e-12);
+        // 2 * 16^0.25 (1 - 0.2 sin 30) = 4 * 0.9 = 3.6; c = 0 is the power law
+        let v = Form::PowerLawAngle.value(&[2.0, 0.25, -0.2], &at(16.0, 30.0, 0.0));
+        assert!((v - 3.6).abs() < 1e-12, "{v}");
+        assert_eq!(
+            Form::PowerLawAngle.value(&[2.0, 0.25, 0.0], &at(16.0, 30.0, 0.0)),
+            Form::PowerLaw.value(&[2.0, 0.25], &at(16.0, 30.0, 0.0))
+        );
+        // Taylor's law 0.5 * 4^1.5 = 4 at the mean 4; k = 0 the constant,
+        // k = 2 the constant coefficient of variation; a mean at or below 0
+        // gives a small positive variance
+        let x = at(10.0, 30.0, 0.0);
+        assert!((Form::PowerOfMean.variance(&[0.5, 1.5], &x, 4.0) - 4.0).abs() < 1e-12);
+        assert_eq!(Form::PowerOfMean.variance(&[0.5, 0.0], &x, 4.0), 0.5);
+        assert!(
+            (Form::PowerOfMean.variance(&[0.5, 2.0], &x, 4.0)
+                - Form::ProportionalToMeanSquared.variance(&[0.5], &x, 4.0))
+            .abs()
+                < 1e-12
+        );
+        let v = Form::PowerOfMean.variance(&[0.5, 1.5], &x, -1.0);
+        assert!(v > 0.0 && v < 1e-8, "{v}");
     }
 
     #[test]
@@ -455,10 +535,12 @@ mod tests {
             Form::PowerOnsetEjecta,
             Form::NormalSymmetricAngle,
             Form::PowerLaw,
+            Form::PowerLawAngle,
             Form::Constant,
             Form::ProportionalToMean,
             Form::ProportionalToMeanSquared,
             Form::NegativeBinomialVariance,
+            Form::PowerOfMean,
         ] {
             assert_eq!(Form::from_name(f.name(), Some([0.8, 0.5])), Some(f));
         }

@@ -23,8 +23,12 @@
 //! * Fitted forms: the rebound probability in the rebound speed `e(alpha) V`
 //!   (so the restitution is fitted first), the number of ejecta as a power
 //!   law above an angle-dependent onset, a negative-binomial variance of the
-//!   count, and a mean ejection angle that is vertical for a normal impact
-//!   ([`forms`]).
+//!   count, a mean ejection angle that is vertical for a normal impact, an
+//!   ejection speed that falls with the impact angle, and Taylor's power
+//!   law of the mean for the variances of the restitution, rebound angle
+//!   and ejection angle ([`forms`]). A variance law may depend on the
+//!   condition and on the fitted mean ([`Form::variance`]); it is fitted to
+//!   the cells' sample variances at the fitted mean of each cell.
 //! * [`SplashFit`] implements [`crate::SplashFunction`] (draws from the
 //!   fitted laws, [`draw`]) and is stored in the table's HDF5 file, group
 //!   `/fit` ([`hdf5`], docs/hdf5.md).
@@ -186,6 +190,27 @@ impl Law {
     }
 }
 
+/// One cell of a law's fit, as it entered the last round: the cell's value,
+/// the law's, and the standard error the cell was weighted with (for a
+/// variance, in the variance's units). A diagnostic
+/// ([`fit_table_with_residuals`], examples/fit_residuals.rs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Residual {
+    pub x: Condition,
+    pub cell: f64,
+    pub law: f64,
+    pub sigma: f64,
+    /// The error is a floor (not counted as a degree of freedom, [`Point::floored`]).
+    pub floored: bool,
+}
+
+impl Residual {
+    /// `(cell - law) / sigma`.
+    pub fn z(&self) -> f64 {
+        (self.cell - self.law) / self.sigma
+    }
+}
+
 /// The fitted splash law: one [`Law`] per [`Quantity`], in [`QUANTITIES`] order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SplashFit {
@@ -257,10 +282,8 @@ impl SplashFit {
     pub fn value(&self, q: Quantity, x: &Condition) -> f64 {
         let law = self.law(q);
         match q.mean_of_variance() {
-            Some(m) if law.form.base() != Base::One => {
-                law.form.variance(&law.params, x, self.value(m, x))
-            }
-            _ => law.form.value(&law.params, x),
+            Some(m) => law.form.variance(&law.params, x, self.value(m, x)),
+            None => law.form.value(&law.params, x),
         }
     }
 
@@ -452,7 +475,7 @@ fn fit_err(q: Quantity, e: String) -> SplashError {
 /// The rebound probability (binomial errors at the fitted probability),
 /// in the rebound speed `(a - b sin alpha) V` of the fitted restitution
 /// `[a, b]` ([`Form::AndersonHaffReboundSpeed`]).
-fn fit_probability(cells: &[Cell], restitution: [f64; 2]) -> Result<Law> {
+fn fit_probability(cells: &[Cell], restitution: [f64; 2]) -> Result<(Law, Vec<Residual>)> {
     let q = Quantity::ReboundProbability;
     let [a, b] = restitution;
     let form = Form::AndersonHaffReboundSpeed { a, b };
@@ -478,6 +501,7 @@ fn fit_probability(cells: &[Cell], restitution: [f64; 2]) -> Result<Law> {
     let free = vec![true; 3];
     let model = |p: &[f64], x: &Condition| form.value(p, x);
     let mut result: Option<fitting::LsqFit> = None;
+    let mut last = Vec::new();
     for _ in 0..ROUNDS {
         let pts: Vec<Point> = used
             .iter()
@@ -504,8 +528,10 @@ fn fit_probability(cells: &[Cell], restitution: [f64; 2]) -> Result<Law> {
             fitting::fit(&model, &pts, &st, &free, form.parameter_names())
                 .map_err(|e| fit_err(q, e))?,
         );
+        last = pts;
     }
     let mut f = result.expect("ROUNDS > 0");
+    let residuals = residuals_of(&last, |x| model(&f.params, x), 0.0, 1.0);
     // The form takes |V_r|: report the positive one (the covariance's
     // row and column of V_r change sign with it).
     if f.params[1] < 0.0 {
@@ -517,11 +543,30 @@ fn fit_probability(cells: &[Cell], restitution: [f64; 2]) -> Result<Law> {
             }
         }
     }
-    Ok(law_of(q, form, free, f, used.len(), skipped))
+    Ok((law_of(q, form, free, f, used.len(), skipped), residuals))
+}
+
+/// The residuals of `pts` against `law`, both in the units `offset + y * scale`.
+fn residuals_of(
+    pts: &[Point],
+    law: impl Fn(&Condition) -> f64,
+    offset: f64,
+    scale: f64,
+) -> Vec<Residual> {
+    pts.iter()
+        .map(|p| Residual {
+            x: p.x,
+            cell: offset + p.y * scale,
+            law: offset + law(&p.x) * scale,
+            sigma: p.sigma * scale,
+            floored: p.floored,
+        })
+        .collect()
 }
 
 /// What a mean-variance pair needs: the forms, the mean law's starts and
-/// which of its parameters the grid determines.
+/// which of its parameters the grid determines, and which of the variance
+/// law's (its first parameter, the scale, always; the others start at 0).
 struct Pair {
     mean: Quantity,
     var: Quantity,
@@ -529,6 +574,7 @@ struct Pair {
     var_form: Form,
     starts: Vec<Vec<f64>>,
     free: Vec<bool>,
+    var_free: Vec<bool>,
 }
 
 /// The pooled starting value of a variance law's parameter over `cells`
@@ -551,20 +597,19 @@ fn pooled(q: Quantity, m: Quantity, form: Form, cells: &[&Cell]) -> f64 {
     num / den
 }
 
-/// `(offset, scale)` of a variance law at a cell ([`Base::offset_scale`])
-/// at the fitted mean `mean`, floored at half a count for a count's variance.
-fn base_of(form: Form, mean: f64, n: u64) -> (f64, f64) {
-    let b = form.base();
-    let m = if b.is_count() {
+/// The mean a variance law is evaluated at: the fitted mean `mean`,
+/// floored at half a count for a count's variance.
+fn floored_mean(form: Form, mean: f64, n: u64) -> f64 {
+    if form.base().is_count() {
         mean.max(uncertainty::HALF_COUNT / n as f64)
     } else {
         mean
-    };
-    b.offset_scale(m)
+    }
 }
 
-/// A mean law and its variance law, fitted in turn ([`ROUNDS`] rounds).
-fn fit_pair(cells: &[Cell], pair: Pair) -> Result<(Law, Law)> {
+/// A mean law and its variance law, fitted in turn ([`ROUNDS`] rounds),
+/// with the residuals of their last round.
+fn fit_pair(cells: &[Cell], pair: Pair) -> Result<((Law, Vec<Residual>), (Law, Vec<Residual>))> {
     let Pair {
         mean,
         var,
@@ -572,6 +617,7 @@ fn fit_pair(cells: &[Cell], pair: Pair) -> Result<(Law, Law)> {
         var_form,
         starts,
         free,
+        var_free,
     } = pair;
     let (mcells, mskip) = select(cells, mean, 1, |_| true);
     let count_law = var_form.base().is_count();
@@ -585,19 +631,22 @@ fn fit_pair(cells: &[Cell], pair: Pair) -> Result<(Law, Law)> {
     let rho_mean = pooled_correlation(mean, &vcells, false);
     let rho_var = pooled_correlation(mean, &vcells, true);
     let mean_model = |p: &[f64], x: &Condition| mean_form.value(p, x);
-    let mut pv = vec![pooled(var, mean, var_form, &vcells)];
+    let mut pv = vec![0.0; var_form.len()];
+    pv[0] = pooled(var, mean, var_form, &vcells);
     let mut pm: Option<Vec<f64>> = None;
     let (mut mfit, mut vfit) = (None, None);
+    let (mut mres, mut vres) = (Vec::new(), Vec::new());
     for _ in 0..ROUNDS {
         let pts: Vec<Point> = mcells
             .iter()
             .map(|c| {
                 let n = mean.count(c.s);
                 let m = pm.as_ref().map_or(mean.of(c.s), |p| mean_model(p, &c.x));
-                let (offset, scale) = base_of(var_form, m, n);
                 // (a law below 0 at a cell, while the fit explores, weighs it
                 // with a tiny error, never a NaN)
-                let v = (offset + pv[0] * scale).max(f64::MIN_POSITIVE);
+                let v = var_form
+                    .variance(&pv, &c.x, floored_mean(var_form, m, n))
+                    .max(f64::MIN_POSITIVE);
                 Point {
                     x: c.x,
                     y: mean.of(c.s),
@@ -612,63 +661,84 @@ fn fit_pair(cells: &[Cell], pair: Pair) -> Result<(Law, Law)> {
         let f = fitting::fit(&mean_model, &pts, &st, &free, mean_form.parameter_names())
             .map_err(|e| fit_err(mean, e))?;
         let p = f.params.clone();
+        mres = residuals_of(&pts, |x| mean_model(&p, x), 0.0, 1.0);
         mfit = Some(f);
-        // The variance law at the fitted mean, `offset + param * scale`:
-        // `(s2 - offset) / scale` against the constant parameter (the same
-        // chi^2 as `s2` against the law).
-        let vpts: Vec<Point> = vcells
+        // The variance law at the fitted mean of each cell (floored at half
+        // a count for a count), against the cells' sample variances.
+        let means: Vec<(Condition, f64)> = vcells
             .iter()
             .map(|c| {
+                (
+                    c.x,
+                    floored_mean(var_form, mean_model(&p, &c.x), mean.count(c.s)),
+                )
+            })
+            .collect();
+        let mean_at = |x: &Condition| {
+            means
+                .iter()
+                .find(|(y, _)| y == x)
+                .map_or(f64::NAN, |&(_, m)| m)
+        };
+        let var_at = |pp: &[f64], x: &Condition| var_form.variance(pp, x, mean_at(x));
+        let vpts: Vec<Point> = vcells
+            .iter()
+            .zip(&means)
+            .map(|(c, &(_, m))| {
                 let n = var.count(c.s);
-                let (offset, scale) = base_of(var_form, mean_model(&p, &c.x), mean.count(c.s));
                 // a negative-binomial count's kurtosis from its law at the
-                // cell (offset = the floored mean), else the pooled one
+                // cell, else the pooled one
                 let kurtosis = if var_form == Form::NegativeBinomialVariance {
-                    uncertainty::negative_binomial_kurtosis(offset, pv[0])
+                    uncertainty::negative_binomial_kurtosis(m, pv[0])
                 } else {
                     kurtosis
                 };
                 Point::new(
                     c.x,
-                    (var.of(c.s) - offset) / scale,
+                    var.of(c.s),
                     uncertainty::variance(
-                        (offset + pv[0] * scale).max(f64::MIN_POSITIVE),
+                        var_form.variance(&pv, &c.x, m).max(f64::MIN_POSITIVE),
                         n,
                         kurtosis,
-                    ) * design_effect(mean, c, rho_var).sqrt()
-                        / scale,
+                    ) * design_effect(mean, c, rho_var).sqrt(),
                 )
             })
             .collect();
-        let constant = |pp: &[f64], _: &Condition| pp[0];
         let g = fitting::fit(
-            &constant,
+            &var_at,
             &vpts,
             &[pv.clone()],
-            &[true],
+            &var_free,
             var_form.parameter_names(),
         )
         .map_err(|e| fit_err(var, e))?;
         pv = g.params.clone();
+        vres = residuals_of(&vpts, |x| var_at(&pv, x), 0.0, 1.0);
         vfit = Some(g);
         pm = Some(p);
     }
     Ok((
-        law_of(
-            mean,
-            mean_form,
-            free,
-            mfit.expect("ROUNDS > 0"),
-            mcells.len(),
-            mskip,
+        (
+            law_of(
+                mean,
+                mean_form,
+                free,
+                mfit.expect("ROUNDS > 0"),
+                mcells.len(),
+                mskip,
+            ),
+            mres,
         ),
-        law_of(
-            var,
-            var_form,
-            vec![true],
-            vfit.expect("ROUNDS > 0"),
-            vcells.len(),
-            vskip,
+        (
+            law_of(
+                var,
+                var_form,
+                var_free,
+                vfit.expect("ROUNDS > 0"),
+                vcells.len(),
+                vskip,
+            ),
+            vres,
         ),
     ))
 }
@@ -687,6 +757,12 @@ fn average(q: Quantity, cells: &[Cell]) -> f64 {
 /// the quantity that could not be fitted and why (e.g. no cell with a
 /// rebound, fewer cells than parameters).
 pub fn fit_table(table: &SplashTable) -> Result<SplashFit> {
+    fit_table_with_residuals(table).map(|(fit, _)| fit)
+}
+
+/// [`fit_table`], with each law's [`Residual`]s (in [`QUANTITIES`] order):
+/// the cells as they entered its last round.
+pub fn fit_table_with_residuals(table: &SplashTable) -> Result<(SplashFit, Vec<Vec<Residual>>)> {
     let ax = table.axes();
     let cells: Vec<Cell> = table
         .cells()
@@ -715,12 +791,13 @@ pub fn fit_table(table: &SplashTable) -> Result<SplashFit> {
             mean: Quantity::RestitutionMean,
             var: Quantity::RestitutionVar,
             mean_form: Form::BeladjineRestitution,
-            var_form: Form::Constant,
+            var_form: Form::PowerOfMean,
             starts: vec![vec![average(Quantity::RestitutionMean, &cells), 0.0]],
             free: vec![true, angles],
+            var_free: vec![true, angles],
         },
     )?;
-    let (a, b) = (e.params[0], e.params[1]);
+    let (a, b) = (e.0.params[0], e.0.params[1]);
     let p = fit_probability(&cells, [a, b])?;
     let theta = average(Quantity::ReboundAngleMean, &cells)
         .to_radians()
@@ -731,13 +808,14 @@ pub fn fit_table(table: &SplashTable) -> Result<SplashFit> {
             mean: Quantity::ReboundAngleMean,
             var: Quantity::ReboundAngleVar,
             mean_form: Form::BeladjineReboundAngle { a, b },
-            var_form: Form::Constant,
+            var_form: Form::PowerOfMean,
             starts: vec![
                 vec![a * theta, 0.0],
                 vec![0.3, 0.15],
                 vec![0.5 * a * theta, -0.5 * b * theta],
             ],
             free: vec![true, angles],
+            var_free: vec![true, angles],
         },
     )?;
     let first = cells
@@ -773,6 +851,7 @@ pub fn fit_table(table: &SplashTable) -> Result<SplashFit> {
             var_form: Form::NegativeBinomialVariance,
             starts: starts_n,
             free: vec![true, true, angles, shields, speeds, angles],
+            var_free: vec![true],
         },
     )?;
     let vm = average(Quantity::EjectionSpeedMean, &cells);
@@ -781,10 +860,11 @@ pub fn fit_table(table: &SplashTable) -> Result<SplashFit> {
         Pair {
             mean: Quantity::EjectionSpeedMean,
             var: Quantity::EjectionSpeedVar,
-            mean_form: Form::PowerLaw,
+            mean_form: Form::PowerLawAngle,
             var_form: Form::ProportionalToMeanSquared,
-            starts: vec![vec![vm, 0.0], vec![0.5 * vm, 0.3]],
-            free: vec![true, speeds],
+            starts: vec![vec![vm, 0.0, 0.0], vec![0.5 * vm, 0.3, 0.0]],
+            free: vec![true, speeds, angles],
+            var_free: vec![true],
         },
     )?;
     let (t, t_var) = fit_pair(
@@ -793,7 +873,7 @@ pub fn fit_table(table: &SplashTable) -> Result<SplashFit> {
             mean: Quantity::EjectionAngleMean,
             var: Quantity::EjectionAngleVar,
             mean_form: Form::NormalSymmetricAngle,
-            var_form: Form::Constant,
+            var_form: Form::PowerOfMean,
             starts: vec![
                 vec![90.0 - average(Quantity::EjectionAngleMean, &cells), 0.0],
                 vec![
@@ -802,7 +882,10 @@ pub fn fit_table(table: &SplashTable) -> Result<SplashFit> {
                 ],
             ],
             free: vec![true, speeds],
+            var_free: vec![true, angles || speeds],
         },
     )?;
-    SplashFit::new(vec![p, e, e_var, th, th_var, n, n_var, v, v_var, t, t_var])
+    let pairs = vec![p, e, e_var, th, th_var, n, n_var, v, v_var, t, t_var];
+    let (laws, residuals) = pairs.into_iter().unzip();
+    Ok((SplashFit::new(laws)?, residuals))
 }
