@@ -607,9 +607,12 @@ fn floored_mean(form: Form, mean: f64, n: u64) -> f64 {
     }
 }
 
+/// A law and the residuals of its last round.
+type FittedLaw = (Law, Vec<Residual>);
+
 /// A mean law and its variance law, fitted in turn ([`ROUNDS`] rounds),
 /// with the residuals of their last round.
-fn fit_pair(cells: &[Cell], pair: Pair) -> Result<((Law, Vec<Residual>), (Law, Vec<Residual>))> {
+fn fit_pair(cells: &[Cell], pair: Pair) -> Result<(FittedLaw, FittedLaw)> {
     let Pair {
         mean,
         var,
