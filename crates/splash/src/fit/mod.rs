@@ -193,7 +193,7 @@ impl Law {
 /// One cell of a law's fit, as it entered the last round: the cell's value,
 /// the law's, and the standard error the cell was weighted with (for a
 /// variance, in the variance's units). A diagnostic
-/// ([`fit_table_with_residuals`], examples/fit_residuals.rs).
+/// ([`fit_table_with_residuals`], examples/fit_errors.rs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Residual {
     pub x: Condition,
