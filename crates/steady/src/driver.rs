@@ -134,6 +134,18 @@ pub use crate::search::{MAX_SECANT_STEP, WIND_TOLERANCE_FRACTION};
 /// independent population means.
 pub const POPULATION_NOISE_FACTOR: f64 = 4.242_640_687_119_285;
 
+/// Coupled generations left out of the generation spread of `Q` and `R`
+/// ([`generation_errors`]): generation 0 flies the clean stage's population,
+/// bred in the log-law wind, and generation 1 its offspring, which still carry
+/// less flux than the stationary state (default config, shipped table, 48
+/// seeds, 24 generations: mean `Q(0.2 m/s)` 1.96 and 0.80 g/m/s at
+/// generations 0 and 1, 0.86-1.00 at every generation from 2 to 23;
+/// docs/steady.md, "Uncertainties").
+pub const SPREAD_BURN_IN: usize = 2;
+/// The generation spread is used from this many generations past the burn-in
+/// on (the default six generations give four).
+pub const SPREAD_MIN_GENERATIONS: usize = 3;
+
 /// Stage indices of the random streams.
 const STAGE_CLEAN: u64 = 1;
 const STAGE_COUPLED: u64 = 2;
@@ -205,6 +217,8 @@ struct Run {
     counts0: splash::ClampCounts,
     start: Instant,
     clean_replacement: f64,
+    /// `(R, Q)` of each coupled generation's root from [`SPREAD_BURN_IN`] on.
+    generations: Vec<(f64, f64)>,
 }
 
 impl Problem<'_> {
@@ -558,6 +572,7 @@ impl Problem<'_> {
             counts0: self.splash.clamp_counts(),
             start: Instant::now(),
             clean_replacement: f64::NAN,
+            generations: Vec::new(),
         };
         let (mut population, clean, discarded) = self.clean_stage(u_star, &mut run.history)?;
         run.discarded = discarded;
@@ -595,7 +610,13 @@ impl Problem<'_> {
                 g,
                 &mut run.history,
             )? {
-                Solved::Root(e) => e,
+                Solved::Root(e) => {
+                    if g >= SPREAD_BURN_IN {
+                        run.generations
+                            .push((e.rate, e.rate * e.unit.summary.transport_rate));
+                    }
+                    e
+                }
                 // An intermediate population without a root: its state at the
                 // largest stress it can carry breeds the next one (module docs).
                 Solved::NoRoot(e, _) if !final_generation => e,
@@ -683,7 +704,9 @@ impl Problem<'_> {
         let s = &unit.summary;
         let transport = r > 0.0;
         let (rate_error, q_error) = if transport {
-            monte_carlo_errors(&unit.hops)
+            let (r_mc, q_mc) = monte_carlo_errors(&unit.hops);
+            let (r_gen, q_gen) = generation_errors(&run.generations, r, r * s.transport_rate);
+            (r_mc.max(r_gen), q_mc.max(q_gen))
         } else {
             (f64::NAN, f64::NAN)
         };
@@ -760,7 +783,8 @@ impl Problem<'_> {
 /// `R = T rho_f u*^2 / mean(x)` and `Q = T rho_f u*^2 m mean(L) / mean(x)`, so
 /// (delta method) `se(R)/R = sd(x) / (sqrt(n) mean(x))` and
 /// `(se(Q)/Q)^2 = [var(L)/mean(L)^2 + var(x)/mean(x)^2 - 2 cov(L, x)/(mean(L) mean(x))] / n`.
-/// The uncertainty of `T` itself (through that of `Lambda`) is not included.
+/// The uncertainty of `T` itself (through that of `Lambda`) is not included:
+/// the reported error is the larger of this and [`generation_errors`].
 pub fn monte_carlo_errors(hops: &[Hop]) -> (f64, f64) {
     let n = hops.len() as f64;
     let mx = hops.iter().map(|h| h.momentum_gain_x).sum::<f64>() / n;
@@ -779,9 +803,47 @@ pub fn monte_carlo_errors(hops: &[Hop]) -> (f64, f64) {
     (rate, q)
 }
 
+/// Relative standard errors `(of R, of Q)` from the spread of the coupled
+/// generations' solved states (`generations`: `(R_g, Q_g)` from
+/// [`SPREAD_BURN_IN`] on), relative to the reported `rate` and `q`: the
+/// sample standard deviations `sd(R_g) / R` and `sd(Q_g) / Q`; `(0, 0)`
+/// with fewer than [`SPREAD_MIN_GENERATIONS`] generations.
+///
+/// Each generation is a fresh draw of the stationary population (its lift-offs
+/// are resampled from the previous generation's offspring with their own
+/// random streams) solved for its own `T`, so the spread of `Q_g` is the
+/// sampling error of one generation's `Q` with everything that makes it: the
+/// hops' lengths and momentum gains at a given `T` ([`monte_carlo_errors`])
+/// and the Monte Carlo error of the root `T` of `Lambda(T) = 1`, which the
+/// delta method leaves out and which dominates near the impact threshold,
+/// where `Lambda` hardly changes with `T` (default config, u* = 0.2 m/s:
+/// spread over 48 seeds 0.20 g/m/s, delta method 0.065, generation spread
+/// 0.19; successive generations uncorrelated, lag-1 autocorrelation -0.02).
+/// The reported error is the larger of the two estimates.
+pub fn generation_errors(generations: &[(f64, f64)], rate: f64, q: f64) -> (f64, f64) {
+    if generations.len() < SPREAD_MIN_GENERATIONS {
+        return (0.0, 0.0);
+    }
+    let (_, var_r) = splash::mean_var(generations.iter().map(|g| g.0));
+    let (_, var_q) = splash::mean_var(generations.iter().map(|g| g.1));
+    (var_r.sqrt() / rate.abs(), var_q.sqrt() / q.abs())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The generation spread is the sample standard deviation (by hand:
+    /// Q = 1, 2, 3, 6 has mean 3 and variance (4 + 1 + 0 + 9) / 3 = 14/3),
+    /// relative to the reported values, and absent below the minimum count.
+    #[test]
+    fn generation_errors_are_the_relative_sample_spread() {
+        let g = [(10.0, 1.0), (10.0, 2.0), (10.0, 3.0), (10.0, 6.0)];
+        let (r, q) = generation_errors(&g, 10.0, 2.0);
+        assert_eq!(r, 0.0);
+        assert!((q - (14.0f64 / 3.0).sqrt() / 2.0).abs() < 1e-15, "{q}");
+        assert_eq!(generation_errors(&g[..2], 10.0, 2.0), (0.0, 0.0));
+    }
 
     #[test]
     fn monte_carlo_errors_of_identical_hops_vanish() {

@@ -78,8 +78,10 @@ pub struct SteadyState {
     pub transport_rate: f64,
     /// Lift-off rate `R` \[grains m^-2 s^-1\].
     pub liftoff_rate: f64,
-    /// Relative Monte Carlo standard errors of `R` and `Q` from the final
-    /// population's sample size ([`crate::driver::monte_carlo_errors`]); NaN if `Q = 0`.
+    /// Relative Monte Carlo standard errors of `R` and `Q`: the larger of the
+    /// final population's delta method ([`crate::driver::monte_carlo_errors`])
+    /// and the spread over the coupled generations
+    /// ([`crate::driver::generation_errors`]); NaN if `Q = 0`.
     pub liftoff_rate_error: f64,
     pub transport_rate_error: f64,
     /// Bed stress fraction `T = tau_g(0) / (rho_f u*^2)` \[-\].

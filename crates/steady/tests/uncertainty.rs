@@ -59,12 +59,9 @@ fn threshold_error_matches_the_spread_over_seeds() {
     );
 }
 
-/// The same for `Q` at `u* = 0.4 m/s` (`transport_rate_error`, the delta
-/// method at the solved bed stress fraction; measured: 2.3e-3 kg/m/s stated,
-/// 1.8e-3 spread), within the factor 0.5-2 that covers the sampling
-/// uncertainty of a standard deviation from 8 values.
-#[test]
-fn transport_rate_error_matches_the_spread_over_seeds() {
+/// Mean of `Q` over the seeds, its standard deviation over them, and the
+/// mean stated error `Q x transport_rate_error`, at `u_star`.
+fn q_spread(u_star: f64) -> (f64, f64, f64) {
     let (p, t, c) = (Physics::default(), TrajectoryConfig::default(), cfg());
     let law = KokRenno2009::new(&p);
     let (mut q, mut e) = (vec![], vec![]);
@@ -76,14 +73,39 @@ fn transport_rate_error_matches_the_spread_over_seeds() {
             splash: &law,
             seed,
         }
-        .steady_state(0.4)
+        .steady_state(u_star)
         .unwrap();
         q.push(st.transport_rate);
         e.push(st.transport_rate * st.transport_rate_error);
     }
     let (m, sd) = mean_sd(&q);
     let stated = e.iter().sum::<f64>() / e.len() as f64;
-    println!("Q(0.4) = {m:.4e} kg/m/s, sd over seeds {sd:.3e}, stated error {stated:.3e}");
+    println!("Q({u_star}) = {m:.4e} kg/m/s, sd over seeds {sd:.3e}, stated error {stated:.3e}");
+    (m, sd, stated)
+}
+
+/// The same for `Q` at `u* = 0.4 m/s`, within the factor 0.5-2 that covers
+/// the sampling uncertainty of a standard deviation from 8 values (measured:
+/// 2.27e-3 kg/m/s stated, 1.72e-3 spread; the delta method alone at the
+/// solved bed stress fraction states 1.95e-3).
+#[test]
+fn transport_rate_error_matches_the_spread_over_seeds() {
+    let (_, sd, stated) = q_spread(0.4);
+    assert!(
+        sd > 0.5 * stated && sd < 2.0 * stated,
+        "sd {sd} vs stated {stated}"
+    );
+}
+
+/// Near the impact threshold (0.17 m/s for this splash) the Monte Carlo
+/// error of the solved bed stress fraction `T` dominates that of `Q`: the
+/// delta method at fixed `T` alone stated 1.40e-4 kg/m/s at `u* = 0.2`
+/// against a spread of 4.27e-4 over the 8 seeds (a third); with the spread
+/// over the coupled generations (`steady::driver::generation_errors`) the
+/// stated error is 4.34e-4. Same bounds as above.
+#[test]
+fn transport_rate_error_near_the_threshold_matches_the_spread_over_seeds() {
+    let (_, sd, stated) = q_spread(0.2);
     assert!(
         sd > 0.5 * stated && sd < 2.0 * stated,
         "sd {sd} vs stated {stated}"
