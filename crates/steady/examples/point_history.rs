@@ -1,6 +1,6 @@
 //! Where one steady point's time goes (issue 9): the ensembles of each
 //! stage, with T, Lambda and the momentum residual, and the hops flown, for
-//! the default config on the shipped table:
+//! the default config on the shipped table (or the splash `steady.splash` names):
 //! `cargo run --release -p steady --example point_history -- [u* ...]`
 //! (`STEADY_SET=key=value,...` overrides any `[steady]` key, in TOML, e.g.
 //! `generation_tolerance=0.03,generations=12`; `SEED=n` the seed, 1 by default; `QUIET=1`
@@ -31,13 +31,17 @@ fn main() {
         cfg.validate().expect("STEADY_SET");
     }
     let quiet = std::env::var("QUIET").is_ok();
-    let path = format!("{}/../../{}", env!("CARGO_MANIFEST_DIR"), cfg.table);
-    let table = splash::SplashTable::read_hdf5(std::path::Path::new(&path)).unwrap();
+    // `steady.table` is relative to the workspace root; `steady.splash`
+    // picks the splash (the table by default)
+    if std::path::Path::new(&cfg.table).is_relative() {
+        cfg.table = format!("{}/../../{}", env!("CARGO_MANIFEST_DIR"), cfg.table);
+    }
+    let splash = steady::load_splash(&cfg, &physics).unwrap();
     let p = Problem {
         physics: &physics,
         trajectory: &tcfg,
         steady: &cfg,
-        splash: &table,
+        splash: splash.as_ref(),
         seed: std::env::var("SEED").map_or(1, |s| s.parse().expect("SEED: an integer")),
     };
     for u in u_stars {

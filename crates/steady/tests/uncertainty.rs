@@ -25,8 +25,9 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 /// The threshold's stated standard error against the spread of `u*_it` over
 /// 8 seeds. The stated error treats the population's impacts as independent;
 /// the systematic resampling of the population makes its mean less noisy
-/// than that, so the stated error is conservative (measured: 0.0094 m/s
-/// stated, 0.0049 m/s spread at 300 samples). Asserted: not under-stated
+/// than that, so the stated error can be conservative (measured 2026-12-22:
+/// 0.0089 m/s stated, 0.0096 m/s spread at 300 samples; an earlier version
+/// of the driver: 0.0094 and 0.0049). Asserted: not under-stated
 /// (spread < 1.5 x stated, allowing for the ~25 % uncertainty of a standard
 /// deviation from 8 values) and not more than 4 times over-stated.
 #[test]
@@ -86,8 +87,8 @@ fn q_spread(u_star: f64) -> (f64, f64, f64) {
 
 /// The same for `Q` at `u* = 0.4 m/s`, within the factor 0.5-2 that covers
 /// the sampling uncertainty of a standard deviation from 8 values (measured:
-/// 2.27e-3 kg/m/s stated, 1.72e-3 spread; the delta method alone at the
-/// solved bed stress fraction states 1.95e-3).
+/// 2.90e-3 kg/m/s stated, 2.74e-3 spread; the delta method alone at the
+/// solved bed stress fraction states 2.57e-3).
 #[test]
 fn transport_rate_error_matches_the_spread_over_seeds() {
     let (_, sd, stated) = q_spread(0.4);
@@ -99,10 +100,10 @@ fn transport_rate_error_matches_the_spread_over_seeds() {
 
 /// Near the impact threshold (0.17 m/s for this splash) the Monte Carlo
 /// error of the solved bed stress fraction `T` dominates that of `Q`: the
-/// delta method at fixed `T` alone stated 1.40e-4 kg/m/s at `u* = 0.2`
-/// against a spread of 4.27e-4 over the 8 seeds (a third); with the spread
+/// delta method at fixed `T` alone stated 1.72e-4 kg/m/s at `u* = 0.2`
+/// against a spread of 8.04e-4 over the 8 seeds (a fifth); with the spread
 /// over the coupled generations (`steady::driver::generation_errors`) the
-/// stated error is 4.34e-4. Same bounds as above.
+/// stated error is 9.26e-4. Same bounds as above.
 #[test]
 fn transport_rate_error_near_the_threshold_matches_the_spread_over_seeds() {
     let (_, sd, stated) = q_spread(0.2);
