@@ -41,6 +41,20 @@ impl SplashSource {
     }
 }
 
+/// Coupled generations left out of the averages of `steady.average_generations`:
+/// those not yet relaxed from the clean stage's population, bred in the
+/// log-law wind. Mean `Q` over 48 seeds and 24 generations, against the mean
+/// of the later generations (standard error of one generation's mean in
+/// brackets): default config on the shipped table at u* = 0.4 m/s, 14.56
+/// and 14.25 g/m/s at generations 1 and 2 against 15.10 (0.18); the
+/// literature splash at 300 samples, 0.4 m/s: 34.7, 31.5 and 30.7 at
+/// generations 1-3 against 29.3 (0.46), generation 4 at 29.2. So averages
+/// start at generation 4.
+pub const AVERAGE_BURN_IN: usize = 4;
+/// Averages need at least this many generations from [`AVERAGE_BURN_IN`] on:
+/// `steady.generations >= 7` with `steady.average_generations`.
+pub const AVERAGE_MIN_GENERATIONS: usize = 3;
+
 /// Section `[steady]` (MODEL.md §3). Every key is documented in
 /// `configs/default.toml` and `docs/steady.md`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -60,8 +74,17 @@ pub struct SteadyConfig {
     /// the replacement capacity at vanishing transport.
     pub clean_generations: usize,
     /// Generations of the population in the grain-modified wind (>= 2; all
-    /// but the last are solved to `generation_tolerance` only).
+    /// but the last are solved to `generation_tolerance` only, unless
+    /// `average_generations`).
     pub generations: usize,
+    /// Report `R`, `Q` and the concentration and mass-flux profiles of a
+    /// converged state as means over the stationary generations (from
+    /// [`AVERAGE_BURN_IN`] = 4 on; needs `generations >= 7`, e.g. 8 for four
+    /// of them), with their standard error divided by the square root of
+    /// their number; those generations are then solved to the final
+    /// tolerances, not `generation_tolerance` (docs/steady.md,
+    /// "Uncertainties": cost and gain). Off by default.
+    pub average_generations: bool,
     /// Trajectory ensembles allowed per wind solve, and wind solves per
     /// search of the bed stress fraction.
     pub max_iterations: usize,
@@ -115,6 +138,7 @@ impl Default for SteadyConfig {
             samples: 1000,
             clean_generations: 6,
             generations: 6,
+            average_generations: false,
             max_iterations: 60,
             replacement_tolerance: 1e-4,
             momentum_tolerance: 1e-4,
@@ -166,6 +190,17 @@ impl SteadyConfig {
         validate::count("steady.samples", self.samples, 16, 10_000_000)?;
         validate::count("steady.clean_generations", self.clean_generations, 1, 1000)?;
         validate::count("steady.generations", self.generations, 2, 1000)?;
+        let averaged = AVERAGE_BURN_IN + AVERAGE_MIN_GENERATIONS;
+        if self.average_generations && self.generations < averaged {
+            return Err(ConfigError::new(
+                "steady.generations",
+                self.generations,
+                format!(
+                    ">= {averaged} with steady.average_generations = true (the averages are over \
+                     generations {AVERAGE_BURN_IN} to the last, at least {AVERAGE_MIN_GENERATIONS} of them)"
+                ),
+            ));
+        }
         validate::count("steady.max_iterations", self.max_iterations, 2, 100_000)?;
         validate::open(
             "steady.replacement_tolerance",
@@ -261,6 +296,25 @@ mod tests {
         );
     }
     use super::*;
+
+    /// Averages over generations need generations 4, 5, 6 at least: 7 with
+    /// generation 0; the error names the key and the bound.
+    #[test]
+    fn averaging_needs_seven_generations() {
+        let mut c = SteadyConfig {
+            average_generations: true,
+            generations: 6,
+            ..SteadyConfig::default()
+        };
+        let e = c.validate().unwrap_err();
+        assert_eq!(e.field, "steady.generations");
+        assert!(e.to_string().contains(">= 7"), "{e}");
+        c.generations = 7;
+        c.validate().unwrap();
+        c.average_generations = false;
+        c.generations = 2;
+        c.validate().unwrap();
+    }
 
     #[test]
     fn every_source_names_itself() {

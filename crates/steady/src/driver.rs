@@ -81,8 +81,27 @@
 //!    noise. The population residual `Lambda' - 1` must be within
 //!    `max(steady.population_tolerance, POPULATION_NOISE_FACTOR x se(Lambda'))`.
 //!
-//! The reported state is the final solve's: wind, trajectories, profiles,
-//! `R` and `Lambda` are mutually consistent to the tolerances. Every
+//! The reported state is the final solve's: wind, trajectories, stresses,
+//! `T` and `Lambda` are mutually consistent to the tolerances.
+//!
+//! **Errors and averages over generations.** From generation
+//! [`SPREAD_BURN_IN`] on, each coupled generation is a fresh, independent
+//! draw of the stationary state (its population is resampled from the
+//! previous one's offspring with its own streams, and solved for its own
+//! `T`). The standard error of one generation's `R` and `Q` is the larger of
+//! the delta method ([`monte_carlo_errors`]) and the spread over these
+//! generations ([`generation_errors`]). With `steady.average_generations` a
+//! converged state reports `R`, `Q` and the concentration and mass-flux
+//! profiles as the means over the generations from [`AVERAGE_BURN_IN`] on
+//! (the final one included; at least [`AVERAGE_MIN_GENERATIONS`], else the
+//! final state's), so `Q` is still the
+//! height integral of the reported mass flux, with that error divided by the
+//! square root of their number; those generations are then solved to the
+//! final tolerances, so that every state averaged is as accurate a root of
+//! its population as the final one (a solve to `steady.generation_tolerance`
+//! leaves a solver error in `T` that averaging would not remove). The hop
+//! statistics (impact speeds and angles, hop lengths, the
+//! saltation/reptation split) are always the final ensemble's. Every
 //! trajectory ensemble is recorded in the history. Determinism: trajectories
 //! are deterministic, splash draws and resampling use fixed streams
 //! ([`crate::population`]), and every parallel result is collected in a fixed
@@ -145,6 +164,7 @@ pub const SPREAD_BURN_IN: usize = 2;
 /// The generation spread is used from this many generations past the burn-in
 /// on (the default six generations give four).
 pub const SPREAD_MIN_GENERATIONS: usize = 3;
+pub use crate::config::{AVERAGE_BURN_IN, AVERAGE_MIN_GENERATIONS};
 
 /// Stage indices of the random streams.
 const STAGE_CLEAN: u64 = 1;
@@ -217,8 +237,34 @@ struct Run {
     counts0: splash::ClampCounts,
     start: Instant,
     clean_replacement: f64,
-    /// `(R, Q)` of each coupled generation's root from [`SPREAD_BURN_IN`] on.
-    generations: Vec<(f64, f64)>,
+    /// The solved state of each coupled generation from [`SPREAD_BURN_IN`] on.
+    generations: Vec<GenerationState>,
+}
+
+/// What a converged report averages over the stationary generations.
+struct GenerationState {
+    /// Its index among the coupled generations.
+    generation: usize,
+    /// Lift-off rate `R` \[m^-2 s^-1\].
+    rate: f64,
+    /// Transport rate `Q` \[kg m^-1 s^-1\].
+    transport_rate: f64,
+    /// `R` x the unit concentration and mass-flux profiles (per bin).
+    concentration: Vec<f64>,
+    mass_flux: Vec<f64>,
+}
+
+/// Element-wise mean of equally long vectors (at least one).
+fn mean_of(vs: impl ExactSizeIterator<Item = Vec<f64>>) -> Vec<f64> {
+    let k = vs.len() as f64;
+    let mut sum: Option<Vec<f64>> = None;
+    for v in vs {
+        match &mut sum {
+            None => sum = Some(v),
+            Some(s) => s.iter_mut().zip(&v).for_each(|(a, b)| *a += b),
+        }
+    }
+    sum.expect("at least one vector").into_iter().map(|a| a / k).collect()
 }
 
 impl Problem<'_> {
@@ -588,7 +634,8 @@ impl Problem<'_> {
         let n = self.steady.generations;
         for g in 0..n {
             let final_generation = g + 1 == n;
-            let (tr, tm) = if final_generation {
+            let averaged = self.steady.average_generations && g >= AVERAGE_BURN_IN;
+            let (tr, tm) = if final_generation || averaged {
                 (
                     self.steady.replacement_tolerance,
                     self.steady.momentum_tolerance,
@@ -612,8 +659,15 @@ impl Problem<'_> {
             )? {
                 Solved::Root(e) => {
                     if g >= SPREAD_BURN_IN {
-                        run.generations
-                            .push((e.rate, e.rate * e.unit.summary.transport_rate));
+                        let r = e.rate;
+                        let scaled = |p: &[f64]| p.iter().map(|c| r * c).collect();
+                        run.generations.push(GenerationState {
+                            generation: g,
+                            rate: r,
+                            transport_rate: r * e.unit.summary.transport_rate,
+                            concentration: scaled(&e.unit.profiles.concentration),
+                            mass_flux: scaled(&e.unit.profiles.mass_flux),
+                        });
                     }
                     e
                 }
@@ -697,16 +751,55 @@ impl Problem<'_> {
             .iter()
             .map(|t| (rho_u2 - t).max(0.0))
             .collect();
-        let concentration: Vec<f64> = unit.profiles.concentration.iter().map(|c| r * c).collect();
-        let mass_flux: Vec<f64> = unit.profiles.mass_flux.iter().map(|q| r * q).collect();
         let top = edges.len() - 1;
         let counts = self.splash.clamp_counts();
         let s = &unit.summary;
         let transport = r > 0.0;
+        // With `steady.average_generations`, a converged state reports R, Q and
+        // the concentration and mass-flux profiles as means over the stationary
+        // generations (module docs, "Averages over generations"); anything
+        // else the final state's.
+        let g: Vec<&GenerationState> = run
+            .generations
+            .iter()
+            .filter(|x| x.generation >= AVERAGE_BURN_IN)
+            .collect();
+        let k = g.len();
+        let averaged = self.steady.average_generations
+            && transport
+            && outcome == Outcome::Converged
+            && k >= AVERAGE_MIN_GENERATIONS;
+        let (rate, q, concentration, mass_flux) = if averaged {
+            (
+                g.iter().map(|x| x.rate).sum::<f64>() / k as f64,
+                g.iter().map(|x| x.transport_rate).sum::<f64>() / k as f64,
+                mean_of(g.iter().map(|x| x.concentration.clone())),
+                mean_of(g.iter().map(|x| x.mass_flux.clone())),
+            )
+        } else {
+            (
+                r,
+                r * s.transport_rate,
+                unit.profiles.concentration.iter().map(|c| r * c).collect(),
+                unit.profiles.mass_flux.iter().map(|q| r * q).collect::<Vec<f64>>(),
+            )
+        };
         let (rate_error, q_error) = if transport {
+            // standard errors of one generation's R and Q, absolute
             let (r_mc, q_mc) = monte_carlo_errors(&unit.hops);
-            let (r_gen, q_gen) = generation_errors(&run.generations, r, r * s.transport_rate);
-            (r_mc.max(r_gen), q_mc.max(q_gen))
+            let pairs: Vec<(f64, f64)> = run
+                .generations
+                .iter()
+                .map(|x| (x.rate, x.transport_rate))
+                .collect();
+            let (r_gen, q_gen) = generation_errors(&pairs, 1.0, 1.0);
+            let (sr, sq) = (
+                (r_mc * r).max(r_gen),
+                (q_mc * r * s.transport_rate).max(q_gen),
+            );
+            // of the mean of k independent generations
+            let m = if averaged { (k as f64).sqrt() } else { 1.0 };
+            (sr / m / rate, sq / m / q)
         } else {
             (f64::NAN, f64::NAN)
         };
@@ -714,9 +807,9 @@ impl Problem<'_> {
             u_star,
             shields: p.shields(u_star),
             outcome,
-            transport_rate: r * s.transport_rate,
+            transport_rate: q,
             transport_rate_error: q_error,
-            liftoff_rate: r,
+            liftoff_rate: rate,
             liftoff_rate_error: rate_error,
             bed_stress_fraction: e.fraction,
             mean_impact_speed: s.impact_speed,
@@ -819,7 +912,9 @@ pub fn monte_carlo_errors(hops: &[Hop]) -> (f64, f64) {
 /// where `Lambda` hardly changes with `T` (default config, u* = 0.2 m/s:
 /// spread over 48 seeds 0.20 g/m/s, delta method 0.065, generation spread
 /// 0.19; successive generations uncorrelated, lag-1 autocorrelation -0.02).
-/// The reported error is the larger of the two estimates.
+/// The error of one generation is the larger of the two estimates; that of
+/// a converged report, a mean over the generations, is it divided by the
+/// square root of their number (module docs).
 pub fn generation_errors(generations: &[(f64, f64)], rate: f64, q: f64) -> (f64, f64) {
     if generations.len() < SPREAD_MIN_GENERATIONS {
         return (0.0, 0.0);

@@ -121,6 +121,16 @@ fn one_class_fixed_point(s: &SyntheticSplash, u_star: f64) -> (f64, f64, f64, f6
     (t, r, v, q)
 }
 
+/// `int q dz` of a state's mass-flux profile (bins between the edges).
+fn flux_integral(st: &SteadyState) -> f64 {
+    let pr = &st.profiles;
+    pr.mass_flux
+        .iter()
+        .enumerate()
+        .map(|(k, q)| q * (pr.edges[k + 1] - pr.edges[k]))
+        .sum()
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a / b - 1.0).abs()
 }
@@ -196,6 +206,33 @@ fn driver_converges_to_the_independently_computed_fixed_point() {
     assert!(rel(st.bed_shields, p.shields_of_stress(st.bed_fluid_stress)) < 1e-12);
 }
 
+/// `steady.average_generations`: with one hop class every generation is the
+/// same state, so the means over generations 4-7 must reproduce the
+/// independent fixed point as the final state does, and `Q` stays the height
+/// integral of the (averaged) mass-flux profile.
+#[test]
+fn averaged_report_of_the_one_class_state_is_the_fixed_point() {
+    let s = one_class_splash(V0, 20.0);
+    let (t, r, _, q) = one_class_fixed_point(&s, 0.4);
+    let cfg = SteadyConfig {
+        samples: 64,
+        generations: 8,
+        average_generations: true,
+        ..steady_config()
+    };
+    let st = solve(&s, &cfg, 0.4);
+    assert_eq!(st.outcome, Outcome::Converged, "{st:#?}");
+    assert!((st.bed_stress_fraction - t).abs() < 1e-3);
+    assert!(rel(st.liftoff_rate, r) < 5e-3, "R {} vs {r}", st.liftoff_rate);
+    assert!(rel(st.transport_rate, q) < 5e-3, "Q {} vs {q}", st.transport_rate);
+    let integral = flux_integral(&st);
+    assert!(
+        rel(integral, st.transport_rate) < 1e-3,
+        "{integral} vs {}",
+        st.transport_rate
+    );
+}
+
 /// The stored wind profile is the wind of the stored fluid stress: between
 /// neighbouring edges, `u(z_{k+1}) - u(z_k)` equals the integral of the
 /// mixing-length law `du/dz = sqrt(tau_f(z)/rho_f) / (kappa z)`, evaluated
@@ -235,12 +272,7 @@ fn stored_wind_is_the_mixing_length_wind_of_the_stored_fluid_stress() {
     let clean = 0.4 / p.von_karman * (pr.edges[10] / z0).ln();
     assert!(pr.wind[10] < clean, "{} vs clean {clean}", pr.wind[10]);
     // Q = int q dz of the stored flux profile
-    let q: f64 = pr
-        .mass_flux
-        .iter()
-        .enumerate()
-        .map(|(k, q)| q * (pr.edges[k + 1] - pr.edges[k]))
-        .sum();
+    let q = flux_integral(&st);
     assert!(
         rel(q, st.transport_rate) < 1e-3,
         "{q} vs {}",
@@ -531,8 +563,18 @@ fn default_config_physics_floors_with_the_shipped_table() {
 /// wind solve ran away over 28 ensembles before it was declared unattainable
 /// (98 ensembles for the point; a trial at 169 times the steady rate). With
 /// the step limited to `steady::driver::MAX_SECANT_STEP` no trial's lift-off
-/// rate runs away and the point takes 61 ensembles.
+/// rate runs away and the point takes 61 ensembles (with one generation's
+/// report, `average_generations = false`, the default, set here explicitly:
+/// the averages add generations solved to the final tolerances).
 fn secant_steps_are_bounded(p: &Problem<'_>) {
+    let steady = SteadyConfig {
+        average_generations: false,
+        ..p.steady.clone()
+    };
+    let p = Problem {
+        steady: &steady,
+        ..*p
+    };
     let s = p.steady_state(0.5).unwrap();
     assert_eq!(s.outcome, Outcome::Converged);
     let worst = s.history.iter().map(|h| h.liftoff_rate).fold(0.0, f64::max);

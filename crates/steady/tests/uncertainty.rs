@@ -60,10 +60,24 @@ fn threshold_error_matches_the_spread_over_seeds() {
     );
 }
 
+/// The spread over the seeds within a factor of 2 of the stated error (the
+/// sampling uncertainty of a standard deviation from 8 values).
+fn assert_within_factor_two(sd: f64, stated: f64) {
+    assert!(
+        sd > 0.5 * stated && sd < 2.0 * stated,
+        "sd {sd} vs stated {stated}"
+    );
+}
+
 /// Mean of `Q` over the seeds, its standard deviation over them, and the
 /// mean stated error `Q x transport_rate_error`, at `u_star`.
 fn q_spread(u_star: f64) -> (f64, f64, f64) {
-    let (p, t, c) = (Physics::default(), TrajectoryConfig::default(), cfg());
+    q_spread_with(u_star, cfg())
+}
+
+/// [`q_spread`] under the steady config `c`.
+fn q_spread_with(u_star: f64, c: SteadyConfig) -> (f64, f64, f64) {
+    let (p, t) = (Physics::default(), TrajectoryConfig::default());
     let law = KokRenno2009::new(&p);
     let (mut q, mut e) = (vec![], vec![]);
     for seed in 0..SEEDS {
@@ -92,10 +106,7 @@ fn q_spread(u_star: f64) -> (f64, f64, f64) {
 #[test]
 fn transport_rate_error_matches_the_spread_over_seeds() {
     let (_, sd, stated) = q_spread(0.4);
-    assert!(
-        sd > 0.5 * stated && sd < 2.0 * stated,
-        "sd {sd} vs stated {stated}"
-    );
+    assert_within_factor_two(sd, stated);
 }
 
 /// Near the impact threshold (0.17 m/s for this splash) the Monte Carlo
@@ -107,8 +118,27 @@ fn transport_rate_error_matches_the_spread_over_seeds() {
 #[test]
 fn transport_rate_error_near_the_threshold_matches_the_spread_over_seeds() {
     let (_, sd, stated) = q_spread(0.2);
+    assert_within_factor_two(sd, stated);
+}
+
+/// `steady.average_generations` with 8 generations: the means over
+/// generations 4-7, independent draws, have about half the error of one
+/// generation; the stated error must say so and still match the spread over
+/// the seeds (same bounds).
+#[test]
+fn averaged_transport_rate_error_matches_the_spread_over_seeds() {
+    let (_, _, single) = q_spread(0.4);
+    let (_, sd, stated) = q_spread_with(
+        0.4,
+        SteadyConfig {
+            average_generations: true,
+            generations: 8,
+            ..cfg()
+        },
+    );
+    assert_within_factor_two(sd, stated);
     assert!(
-        sd > 0.5 * stated && sd < 2.0 * stated,
-        "sd {sd} vs stated {stated}"
+        stated < 0.75 * single,
+        "averaged stated error {stated} vs one generation's {single}"
     );
 }
