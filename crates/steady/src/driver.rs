@@ -264,7 +264,10 @@ fn mean_of(vs: impl ExactSizeIterator<Item = Vec<f64>>) -> Vec<f64> {
             Some(s) => s.iter_mut().zip(&v).for_each(|(a, b)| *a += b),
         }
     }
-    sum.expect("at least one vector").into_iter().map(|a| a / k).collect()
+    sum.expect("at least one vector")
+        .into_iter()
+        .map(|a| a / k)
+        .collect()
 }
 
 impl Problem<'_> {
@@ -781,7 +784,11 @@ impl Problem<'_> {
                 r,
                 r * s.transport_rate,
                 unit.profiles.concentration.iter().map(|c| r * c).collect(),
-                unit.profiles.mass_flux.iter().map(|q| r * q).collect::<Vec<f64>>(),
+                unit.profiles
+                    .mass_flux
+                    .iter()
+                    .map(|q| r * q)
+                    .collect::<Vec<f64>>(),
             )
         };
         let (rate_error, q_error) = if transport {

@@ -223,8 +223,16 @@ fn averaged_report_of_the_one_class_state_is_the_fixed_point() {
     let st = solve(&s, &cfg, 0.4);
     assert_eq!(st.outcome, Outcome::Converged, "{st:#?}");
     assert!((st.bed_stress_fraction - t).abs() < 1e-3);
-    assert!(rel(st.liftoff_rate, r) < 5e-3, "R {} vs {r}", st.liftoff_rate);
-    assert!(rel(st.transport_rate, q) < 5e-3, "Q {} vs {q}", st.transport_rate);
+    assert!(
+        rel(st.liftoff_rate, r) < 5e-3,
+        "R {} vs {r}",
+        st.liftoff_rate
+    );
+    assert!(
+        rel(st.transport_rate, q) < 5e-3,
+        "Q {} vs {q}",
+        st.transport_rate
+    );
     let integral = flux_integral(&st);
     assert!(
         rel(integral, st.transport_rate) < 1e-3,
