@@ -165,17 +165,12 @@ fn steady_impact_speed_is_where_the_splash_law_replaces_one() {
     );
 }
 
-/// With the Shields-number dependence the fixed point couples the splash to
-/// the bed stress; the driver must agree with the single-class bisection.
-#[test]
-fn driver_converges_to_the_independently_computed_fixed_point() {
+/// The driver's state under `cfg` (64 samples) against the single-class
+/// bisection at u* = 0.4 m/s: `T`, `R`, `V` and `Q`.
+fn one_class_state_matches_the_fixed_point(cfg: SteadyConfig) -> SteadyState {
     let s = one_class_splash(V0, 20.0);
     let (t, r, v, q) = one_class_fixed_point(&s, 0.4);
-    let cfg = SteadyConfig {
-        samples: 64,
-        ..steady_config()
-    };
-    let st = solve(&s, &cfg, 0.4);
+    let st = solve(&s, &SteadyConfig { samples: 64, ..cfg }, 0.4);
     assert_eq!(st.outcome, Outcome::Converged, "{st:#?}");
     println!(
         "independent: T = {t:.6}, R = {r:.6e}, V = {v:.6}, Q = {q:.6e}; driver: T = {:.6}, R = {:.6e}, V = {:.6}, Q = {:.6e}",
@@ -201,6 +196,14 @@ fn driver_converges_to_the_independently_computed_fixed_point() {
         "Q {} vs {q}",
         st.transport_rate
     );
+    st
+}
+
+/// With the Shields-number dependence the fixed point couples the splash to
+/// the bed stress; the driver must agree with the single-class bisection.
+#[test]
+fn driver_converges_to_the_independently_computed_fixed_point() {
+    let st = one_class_state_matches_the_fixed_point(steady_config());
     // tau*_b is the one of the reported fluid stress.
     let p = Physics::default();
     assert!(rel(st.bed_shields, p.shields_of_stress(st.bed_fluid_stress)) < 1e-12);
@@ -212,27 +215,11 @@ fn driver_converges_to_the_independently_computed_fixed_point() {
 /// integral of the (averaged) mass-flux profile.
 #[test]
 fn averaged_report_of_the_one_class_state_is_the_fixed_point() {
-    let s = one_class_splash(V0, 20.0);
-    let (t, r, _, q) = one_class_fixed_point(&s, 0.4);
-    let cfg = SteadyConfig {
-        samples: 64,
+    let st = one_class_state_matches_the_fixed_point(SteadyConfig {
         generations: 8,
         average_generations: true,
         ..steady_config()
-    };
-    let st = solve(&s, &cfg, 0.4);
-    assert_eq!(st.outcome, Outcome::Converged, "{st:#?}");
-    assert!((st.bed_stress_fraction - t).abs() < 1e-3);
-    assert!(
-        rel(st.liftoff_rate, r) < 5e-3,
-        "R {} vs {r}",
-        st.liftoff_rate
-    );
-    assert!(
-        rel(st.transport_rate, q) < 5e-3,
-        "Q {} vs {q}",
-        st.transport_rate
-    );
+    });
     let integral = flux_integral(&st);
     assert!(
         rel(integral, st.transport_rate) < 1e-3,
