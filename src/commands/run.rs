@@ -14,7 +14,8 @@
 //!
 //! Diagnostics (docs/steady.md, "Diagnostics"): `splash_source` (text: which
 //! splash the run used), `Q_error` \[kg/m/s\] (standard error of `Q`: trajectory
-//! sampling and, with `steady.splash_replicas > 0`, the table bootstrap;
+//! sampling, the larger of the delta method and the spread over the coupled
+//! generations, and, with `steady.splash_replicas > 0`, the table bootstrap;
 //! null without transport), `impact_threshold_error` \[m/s\],
 //! `saltation_impact_speed` \[m/s\] and `saltation_impact_angle` \[deg\] (hops
 //! with apex at or above `reptation_height` \[m\]), `reptation_impact_speed`,
