@@ -111,14 +111,40 @@ pub fn from_text(text: &str, name: &str, overrides: &[String]) -> Result<Config>
     for o in overrides {
         apply_override(&mut tree, o)?;
     }
-    let cfg: Config = Config::deserialize(tree).with_context(|| format!("in {name}"))?;
-    cfg.validate().with_context(|| format!("in {name}"))?;
+    // name the overrides too: the offending value may be one of them, or a
+    // key whose allowed range another override changed
+    let source = if overrides.is_empty() {
+        name.to_string()
+    } else {
+        let sets: Vec<String> = overrides.iter().map(|o| format!("--set {o}")).collect();
+        format!("{name} with {}", sets.join(" "))
+    };
+    let cfg: Config = Config::deserialize(tree).with_context(|| format!("in {source}"))?;
+    cfg.validate().with_context(|| format!("in {source}"))?;
     Ok(cfg)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An invalid value after overrides names the file and the overrides, and
+    /// the key with its allowed range.
+    #[test]
+    fn an_invalid_override_is_named_with_the_config() {
+        let e = load(None, &["steady.average_generations=true".to_string()]).unwrap_err();
+        let msg = format!("{e:#}");
+        assert!(
+            msg.contains("built-in default config with --set steady.average_generations=true"),
+            "{msg}"
+        );
+        assert!(
+            msg.contains("steady.generations") && msg.contains(">= 7"),
+            "{msg}"
+        );
+        let e = load(None, &[]).map(|_| ());
+        assert!(e.is_ok());
+    }
 
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig { cases: 256, ..Default::default() })]
