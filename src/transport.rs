@@ -441,6 +441,7 @@ pub fn write_transport(g: &hdf5::Group, t: &Transport) -> anyhow::Result<()> {
             ("correlation", f.correlation),
             ("chi2_per_dof", f.chi2_per_dof),
             ("points", f.points as f64),
+            ("at_bound", f64::from(u8::from(f.at_bound))),
         ] {
             h5::attr(&lg, key, &v)?;
         }

@@ -109,6 +109,15 @@ fn run_reports_the_diagnostics_on_the_literature_splash() {
         .unwrap();
     // (serde_json's float parsing may differ in the last bit)
     assert!((c / dk["c"].as_f64().unwrap() - 1.0).abs() < 1e-14);
+    // the bound flag, in both files
+    let at_bound: f64 = g
+        .group("law_fit/duran_kok")
+        .unwrap()
+        .attr("at_bound")
+        .unwrap()
+        .read_scalar()
+        .unwrap();
+    assert_eq!(at_bound == 1.0, dk["at_bound"].as_bool().unwrap(), "{dk}");
     for f in v["files"].as_array().unwrap() {
         assert!(std::path::Path::new(f.as_str().unwrap()).exists(), "{f}");
     }

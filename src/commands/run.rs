@@ -27,7 +27,8 @@
 //! (its spread over the bootstrap replicas; null without them),
 //! `bed_shear_fraction` (`tau_f(0) / (rho_f u*^2)`), and `law_fit` (an object
 //! with `duran_kok` and `bagnold`, each with `law`, `formula`, `c`, `c_error`,
-//! `u_star_t`, `u_star_t_error`, `correlation`, `chi2_per_dof`, `points`),
+//! `u_star_t`, `u_star_t_error`, `correlation`, `chi2_per_dof`, `points`,
+//! `at_bound`),
 //! `splash_bootstrap` (null unless `steady.splash_replicas > 0`: `replicas`,
 //! `q_sd` \[kg/m/s\] per u*, `unconverged` per u*, `threshold_sd` \[m/s\],
 //! `efold_sd` \[m\] and `saltation_impact_speed_sd` \[m/s\] per u*).
@@ -263,7 +264,17 @@ pub fn print_summary(tr: &Transport) {
             f.c,
             f.c_error,
             if f.u_star_t.is_finite() {
-                format!(", u*t = {:.4} +- {:.4} m/s", f.u_star_t, f.u_star_t_error)
+                format!(
+                    ", u*t = {:.4} +- {:.4} m/s{}",
+                    f.u_star_t,
+                    f.u_star_t_error,
+                    if f.at_bound {
+                        " (at its bound, the lowest u* with transport: the points fall off \
+                         faster than the law near the threshold)"
+                    } else {
+                        ""
+                    }
+                )
             } else {
                 String::new()
             },

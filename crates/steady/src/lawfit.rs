@@ -53,7 +53,19 @@ pub struct LawFit {
     pub chi2_per_dof: f64,
     /// Points fitted.
     pub points: usize,
+    /// The fitted `u*t` is at the upper end of its range, the lowest `u*`
+    /// with transport (the law vanishes at `u*t`, so it cannot lie above a
+    /// point with `Q > 0`): the points fall off towards the threshold faster
+    /// than the law, the optimum is a constrained one and `u_star_t_error`
+    /// (from the curvature) does not describe it. Always false for laws
+    /// without a threshold.
+    pub at_bound: bool,
 }
+
+/// A fitted `u*t` within this relative distance of the lowest `u*` with
+/// transport counts as at that bound ([`LawFit::at_bound`]); the scan's
+/// resolution is `1 / SCAN_POINTS`, the golden section's end far finer.
+const AT_BOUND_RELATIVE: f64 = 1e-6;
 
 fn weight(p: &QPoint) -> f64 {
     if p.q_error.is_finite() && p.q_error > 0.0 {
@@ -158,6 +170,7 @@ pub fn fit_duran_kok(physics: &Physics, points: &[QPoint]) -> Option<LawFit> {
         correlation: cov / (vc * vt).sqrt(),
         chi2_per_dof,
         points: pts.len(),
+        at_bound: ut > u_min * (1.0 - AT_BOUND_RELATIVE),
     })
 }
 
@@ -203,6 +216,7 @@ pub fn fit_bagnold(physics: &Physics, points: &[QPoint]) -> Option<LawFit> {
         correlation: f64::NAN,
         chi2_per_dof,
         points: pts.len(),
+        at_bound: false,
     })
 }
 
@@ -247,7 +261,29 @@ mod tests {
         );
         let g = fit_duran_kok(&p, &pts).unwrap();
         assert!((g.u_star_t - 0.2).abs() < 1e-7 && g.points == 6);
+        assert!(!f.at_bound && !g.at_bound);
         assert!(fit_duran_kok(&p, &pts[..2]).is_none());
+    }
+
+    /// Points of the law with `u*t = 0.24` plus one at `u* = 0.22` with a
+    /// little, poorly known transport: the precise points want `u*t = 0.24`,
+    /// which the law cannot have with transport at 0.22, so the best `u*t`
+    /// is pressed against that point's `u*` and the fit says so.
+    #[test]
+    fn a_threshold_pressed_against_the_lowest_point_is_flagged() {
+        let p = Physics::default();
+        let mut pts = exact(5.0, 0.24, 0.02);
+        pts.insert(
+            0,
+            QPoint {
+                u_star: 0.22,
+                q: 1e-5,
+                q_error: 1e-3,
+            },
+        );
+        let f = fit_duran_kok(&p, &pts).unwrap();
+        assert!(f.at_bound, "{f:?}");
+        assert!((f.u_star_t - 0.22).abs() < 1e-6, "{f:?}");
     }
 
     /// With Gaussian noise of the stated errors, the stated uncertainties
