@@ -1,7 +1,7 @@
 //! Where a hop's integrator steps go: the accepted steps that end below
 //! 1 mm, against all (250 um quartz, log-law wind, default tolerances):
 //! `cargo run --release -p trajectory --example near_bed_steps`.
-//! The case for a stretched coordinate near the bed (docs/performance.md).
+//! docs/performance.md, "Where a hop's steps go", reads the figures.
 
 use aeolian_core::Physics;
 use trajectory::{FlyOptions, LogLaw, TrajectoryConfig, fly_with, liftoff_velocity};
