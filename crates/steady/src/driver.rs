@@ -204,6 +204,19 @@ struct Evaluation {
 }
 
 /// A computation that stopped without meeting its tolerances.
+impl Evaluation {
+    /// The concentration and mass-flux profiles at this evaluation's rate
+    /// `R` (the unit profiles times `R`, per bin).
+    fn scaled_profiles(&self) -> (Vec<f64>, Vec<f64>) {
+        let r = self.rate;
+        let scaled = |p: &[f64]| p.iter().map(|c| r * c).collect();
+        (
+            scaled(&self.unit.profiles.concentration),
+            scaled(&self.unit.profiles.mass_flux),
+        )
+    }
+}
+
 struct Failure {
     last: Evaluation,
     reason: String,
@@ -255,19 +268,17 @@ struct GenerationState {
 }
 
 /// Element-wise mean of equally long vectors (at least one).
-fn mean_of(vs: impl ExactSizeIterator<Item = Vec<f64>>) -> Vec<f64> {
+fn mean_of<'v>(vs: impl ExactSizeIterator<Item = &'v [f64]>) -> Vec<f64> {
     let k = vs.len() as f64;
-    let mut sum: Option<Vec<f64>> = None;
+    let mut sum: Vec<f64> = Vec::new();
     for v in vs {
-        match &mut sum {
-            None => sum = Some(v),
-            Some(s) => s.iter_mut().zip(&v).for_each(|(a, b)| *a += b),
+        if sum.is_empty() {
+            sum = v.to_vec();
+        } else {
+            sum.iter_mut().zip(v).for_each(|(a, b)| *a += b);
         }
     }
-    sum.expect("at least one vector")
-        .into_iter()
-        .map(|a| a / k)
-        .collect()
+    sum.into_iter().map(|a| a / k).collect()
 }
 
 impl Problem<'_> {
@@ -662,14 +673,13 @@ impl Problem<'_> {
             )? {
                 Solved::Root(e) => {
                     if g >= SPREAD_BURN_IN {
-                        let r = e.rate;
-                        let scaled = |p: &[f64]| p.iter().map(|c| r * c).collect();
+                        let (concentration, mass_flux) = e.scaled_profiles();
                         run.generations.push(GenerationState {
                             generation: g,
-                            rate: r,
-                            transport_rate: r * e.unit.summary.transport_rate,
-                            concentration: scaled(&e.unit.profiles.concentration),
-                            mass_flux: scaled(&e.unit.profiles.mass_flux),
+                            rate: e.rate,
+                            transport_rate: e.rate * e.unit.summary.transport_rate,
+                            concentration,
+                            mass_flux,
                         });
                     }
                     e
@@ -760,7 +770,7 @@ impl Problem<'_> {
         let transport = r > 0.0;
         // With `steady.average_generations`, a converged state reports R, Q and
         // the concentration and mass-flux profiles as means over the stationary
-        // generations (module docs, "Averages over generations"); anything
+        // generations (module docs, "Errors and averages over generations"); anything
         // else the final state's.
         let g: Vec<&GenerationState> = run
             .generations
@@ -776,20 +786,12 @@ impl Problem<'_> {
             (
                 g.iter().map(|x| x.rate).sum::<f64>() / k as f64,
                 g.iter().map(|x| x.transport_rate).sum::<f64>() / k as f64,
-                mean_of(g.iter().map(|x| x.concentration.clone())),
-                mean_of(g.iter().map(|x| x.mass_flux.clone())),
+                mean_of(g.iter().map(|x| x.concentration.as_slice())),
+                mean_of(g.iter().map(|x| x.mass_flux.as_slice())),
             )
         } else {
-            (
-                r,
-                r * s.transport_rate,
-                unit.profiles.concentration.iter().map(|c| r * c).collect(),
-                unit.profiles
-                    .mass_flux
-                    .iter()
-                    .map(|q| r * q)
-                    .collect::<Vec<f64>>(),
-            )
+            let (c, m) = e.scaled_profiles();
+            (r, r * s.transport_rate, c, m)
         };
         let (rate_error, q_error) = if transport {
             // standard errors of one generation's R and Q, absolute
@@ -799,7 +801,7 @@ impl Problem<'_> {
                 .iter()
                 .map(|x| (x.rate, x.transport_rate))
                 .collect();
-            let (r_gen, q_gen) = generation_errors(&pairs, 1.0, 1.0);
+            let (r_gen, q_gen) = generation_errors(&pairs);
             let (sr, sq) = (
                 (r_mc * r).max(r_gen),
                 (q_mc * r * s.transport_rate).max(q_gen),
@@ -903,11 +905,11 @@ pub fn monte_carlo_errors(hops: &[Hop]) -> (f64, f64) {
     (rate, q)
 }
 
-/// Relative standard errors `(of R, of Q)` from the spread of the coupled
-/// generations' solved states (`generations`: `(R_g, Q_g)` from
-/// [`SPREAD_BURN_IN`] on), relative to the reported `rate` and `q`: the
-/// sample standard deviations `sd(R_g) / R` and `sd(Q_g) / Q`; `(0, 0)`
-/// with fewer than [`SPREAD_MIN_GENERATIONS`] generations.
+/// Standard errors `(of R, of Q)` \[m^-2 s^-1, kg m^-1 s^-1\] from the spread
+/// of the coupled generations' solved states (`generations`: `(R_g, Q_g)`
+/// from [`SPREAD_BURN_IN`] on): the sample standard deviations `sd(R_g)` and
+/// `sd(Q_g)`; `(0, 0)` with fewer than [`SPREAD_MIN_GENERATIONS`]
+/// generations.
 ///
 /// Each generation is a fresh draw of the stationary population (its lift-offs
 /// are resampled from the previous generation's offspring with their own
@@ -922,13 +924,13 @@ pub fn monte_carlo_errors(hops: &[Hop]) -> (f64, f64) {
 /// The error of one generation is the larger of the two estimates; that of
 /// a converged report, a mean over the generations, is it divided by the
 /// square root of their number (module docs).
-pub fn generation_errors(generations: &[(f64, f64)], rate: f64, q: f64) -> (f64, f64) {
+pub fn generation_errors(generations: &[(f64, f64)]) -> (f64, f64) {
     if generations.len() < SPREAD_MIN_GENERATIONS {
         return (0.0, 0.0);
     }
     let (_, var_r) = splash::mean_var(generations.iter().map(|g| g.0));
     let (_, var_q) = splash::mean_var(generations.iter().map(|g| g.1));
-    (var_r.sqrt() / rate.abs(), var_q.sqrt() / q.abs())
+    (var_r.sqrt(), var_q.sqrt())
 }
 
 #[cfg(test)]
@@ -937,14 +939,14 @@ mod tests {
 
     /// The generation spread is the sample standard deviation (by hand:
     /// Q = 1, 2, 3, 6 has mean 3 and variance (4 + 1 + 0 + 9) / 3 = 14/3),
-    /// relative to the reported values, and absent below the minimum count.
+    /// and absent below the minimum count.
     #[test]
-    fn generation_errors_are_the_relative_sample_spread() {
+    fn generation_errors_are_the_sample_spread() {
         let g = [(10.0, 1.0), (10.0, 2.0), (10.0, 3.0), (10.0, 6.0)];
-        let (r, q) = generation_errors(&g, 10.0, 2.0);
+        let (r, q) = generation_errors(&g);
         assert_eq!(r, 0.0);
-        assert!((q - (14.0f64 / 3.0).sqrt() / 2.0).abs() < 1e-15, "{q}");
-        assert_eq!(generation_errors(&g[..2], 10.0, 2.0), (0.0, 0.0));
+        assert!((q - (14.0f64 / 3.0).sqrt()).abs() < 1e-15, "{q}");
+        assert_eq!(generation_errors(&g[..2]), (0.0, 0.0));
     }
 
     #[test]
