@@ -113,7 +113,8 @@ use aeolian_core::Physics;
 use aeolian_core::rng;
 use splash::SplashFunction;
 use trajectory::{
-    Ensemble, Hop, LiftoffSample, LogLaw, ModifiedWind, TrajectoryConfig, WindProfile,
+    EnsembleSummary, Hop, LiftoffSample, LogLaw, ModifiedWind, Profiles, TrajectoryConfig,
+    WindProfile,
 };
 
 use crate::config::SteadyConfig;
@@ -192,8 +193,9 @@ struct Evaluation {
     /// The stress of the hops flown, `R tau_g,1` \[Pa\].
     new_stress: Vec<f64>,
     /// The population flown in that wind at unit lift-off rate (profiles and
-    /// rates scale with `R`).
-    unit: Ensemble,
+    /// rates scale with `R`); without profiles where nothing reads them (the
+    /// clean stage's generations before its last, the threshold's stages).
+    unit: Flown,
     impacts: Vec<Impact>,
     replacement: f64,
     replacement_error: f64,
@@ -203,7 +205,24 @@ struct Evaluation {
     splash_shields: f64,
 }
 
-/// A computation that stopped without meeting its tolerances.
+/// The hops of one evaluation, their summary, and their profiles if flown
+/// with them.
+struct Flown {
+    hops: Vec<Hop>,
+    summary: EnsembleSummary,
+    profiles: Option<Profiles>,
+}
+
+impl Flown {
+    /// The profiles; every evaluation whose profiles are read was flown with
+    /// them ([`Problem::evaluate`] with `profiles`).
+    fn profiles(&self) -> &Profiles {
+        self.profiles
+            .as_ref()
+            .expect("an evaluation whose profiles are read is flown with them")
+    }
+}
+
 impl Evaluation {
     /// The concentration and mass-flux profiles at this evaluation's rate
     /// `R` (the unit profiles times `R`, per bin).
@@ -211,12 +230,13 @@ impl Evaluation {
         let r = self.rate;
         let scaled = |p: &[f64]| p.iter().map(|c| r * c).collect();
         (
-            scaled(&self.unit.profiles.concentration),
-            scaled(&self.unit.profiles.mass_flux),
+            scaled(&self.unit.profiles().concentration),
+            scaled(&self.unit.profiles().mass_flux),
         )
     }
 }
 
+/// A computation that stopped without meeting its tolerances.
 struct Failure {
     last: Evaluation,
     reason: String,
@@ -323,7 +343,9 @@ impl Problem<'_> {
     /// whose bed value is `fraction rho_f u*^2`, at the rate that carries it:
     /// `R = fraction rho_f u*^2 / tau_g,1(0)` (or at `rate`, if given). `None`
     /// if the grains gain no horizontal momentum (`tau_g,1(0) <= 0`): no rate
-    /// carries that stress.
+    /// carries that stress. Without `profiles` (allowed only for the clean
+    /// wind, `fraction = 0`, whose stress profile is zero at any rate) the
+    /// hops are the same and the height profiles are not tallied.
     fn evaluate(
         &self,
         u_star: f64,
@@ -331,19 +353,36 @@ impl Problem<'_> {
         wind_stress: Vec<f64>,
         population: &[LiftoffSample],
         rate: Option<f64>,
+        profiles: bool,
     ) -> Result<Option<Evaluation>, SteadyError> {
         let p = self.physics;
         let rho_u2 = self.rho_u2(u_star);
         let wind = self.wind(u_star, &wind_stress)?;
-        let unit = trajectory::fly_ensemble(
-            p,
-            self.trajectory,
-            wind.as_ref(),
-            population,
-            1.0,
-            self.seed,
-        )?;
-        let unit_stress = unit.profiles.grain_stress();
+        let (t, w, s) = (self.trajectory, wind.as_ref(), self.seed);
+        let unit = if profiles {
+            let e = trajectory::fly_ensemble(p, t, w, population, 1.0, s)?;
+            Flown {
+                hops: e.hops,
+                summary: e.summary,
+                profiles: Some(e.profiles),
+            }
+        } else {
+            assert!(
+                fraction == 0.0 && rate.is_none(),
+                "only the clean stage is flown without profiles"
+            );
+            let (hops, summary) = trajectory::fly_ensemble_hops(p, t, w, population, 1.0, s)?;
+            Flown {
+                hops,
+                summary,
+                profiles: None,
+            }
+        };
+        let unit_stress = match &unit.profiles {
+            Some(pr) => pr.grain_stress(),
+            // the clean wind at T = 0: the rate below is 0, so is the stress
+            None => vec![0.0; wind_stress.len()],
+        };
         let rate = match rate {
             Some(r) => r,
             None if fraction == 0.0 => 0.0,
@@ -423,11 +462,15 @@ impl Problem<'_> {
     }
 
     /// Stage 1: the population in the clean log-law wind. Returns the last
-    /// population, its evaluation and the discarded lift-offs.
+    /// population, its evaluation (with its profiles if `profiles`: a steady
+    /// state reads them, the threshold search does not; the generations
+    /// before the last are flown without, as nothing reads theirs) and the
+    /// discarded lift-offs.
     fn clean_stage(
         &self,
         u_star: f64,
         history: &mut Vec<Iteration>,
+        profiles: bool,
     ) -> Result<(Vec<LiftoffSample>, Evaluation, usize), SteadyError> {
         let zeros = vec![0.0; self.edges()?.len()];
         let mut population = trajectory::sample_liftoffs(
@@ -438,12 +481,15 @@ impl Problem<'_> {
             self.seed,
         )?;
         let mut discarded = 0;
+        let clean = |population: &[LiftoffSample], profiles: bool| {
+            self.evaluate(u_star, 0.0, zeros.clone(), population, None, profiles)
+                .map(|e| e.expect("T = 0 is attainable"))
+        };
         for g in 0..self.steady.clean_generations {
-            let e = self
-                .evaluate(u_star, 0.0, zeros.clone(), &population, None)?
-                .expect("T = 0 is attainable");
+            let last = g + 1 == self.steady.clean_generations;
+            let e = clean(&population, profiles && last)?;
             self.record(history, Stage::Clean, &e);
-            if g + 1 == self.steady.clean_generations {
+            if last {
                 return Ok((population, e, discarded));
             }
             match self.next_population(&e, STAGE_CLEAN, g as u64) {
@@ -451,7 +497,12 @@ impl Problem<'_> {
                     population = p;
                     discarded += d;
                 }
-                // Extinct: no impact sends anything off; this generation's Lambda says why.
+                // Extinct: no impact sends anything off; this generation's
+                // Lambda says why (flown again with its profiles if they
+                // are wanted: the same hops).
+                None if profiles => {
+                    return Ok((population.clone(), clean(&population, true)?, discarded));
+                }
                 None => return Ok((population, e, discarded)),
             }
         }
@@ -462,14 +513,17 @@ impl Problem<'_> {
     /// clean stage): a steady state with `Q > 0` exists iff it exceeds 1.
     pub fn clean_replacement(&self, u_star: f64) -> Result<f64, SteadyError> {
         self.validate()?;
-        Ok(self.clean_stage(u_star, &mut Vec::new())?.1.replacement)
+        Ok(self
+            .clean_stage(u_star, &mut Vec::new(), false)?
+            .1
+            .replacement)
     }
 
     /// `Lambda_0(u*)` and its Monte Carlo standard error (the threshold's
     /// uncertainty, [`crate::threshold::impact_threshold`]).
     pub fn clean_replacement_with_error(&self, u_star: f64) -> Result<(f64, f64), SteadyError> {
         self.validate()?;
-        let e = self.clean_stage(u_star, &mut Vec::new())?.1;
+        let e = self.clean_stage(u_star, &mut Vec::new(), false)?.1;
         Ok((e.replacement, e.replacement_error))
     }
 
@@ -499,7 +553,9 @@ impl Problem<'_> {
         let mut previous_residual = f64::INFINITY;
         let mut first_rate: Option<f64> = None;
         for it in 0..self.steady.max_iterations {
-            let Some(e) = self.evaluate(u_star, fraction, stress.clone(), population, None)? else {
+            let Some(e) =
+                self.evaluate(u_star, fraction, stress.clone(), population, None, true)?
+            else {
                 return Ok(WindSolve::Unattainable);
             };
             self.record(history, Stage::Coupled(generation), &e);
@@ -634,7 +690,8 @@ impl Problem<'_> {
             clean_replacement: f64::NAN,
             generations: Vec::new(),
         };
-        let (mut population, clean, discarded) = self.clean_stage(u_star, &mut run.history)?;
+        let (mut population, clean, discarded) =
+            self.clean_stage(u_star, &mut run.history, true)?;
         run.discarded = discarded;
         run.clean_replacement = clean.replacement;
         let lambda0 = clean.replacement;
@@ -644,7 +701,7 @@ impl Problem<'_> {
 
         let (lo, hi) = INITIAL_STRESS_FRACTION;
         let mut fraction = (1.0 - lambda0.powi(-2)).clamp(lo, hi);
-        let mut shape = clean.unit.profiles.grain_stress();
+        let mut shape = clean.unit.profiles().grain_stress();
         let n = self.steady.generations;
         for g in 0..n {
             let final_generation = g + 1 == n;
@@ -713,6 +770,7 @@ impl Problem<'_> {
                         e.wind_stress.clone(),
                         &next,
                         Some(e.rate),
+                        true,
                     )?
                     .expect("a given rate is always attainable");
                 self.record(&mut run.history, Stage::Check, &check);
@@ -753,7 +811,7 @@ impl Problem<'_> {
         let p = self.physics;
         let rho_u2 = self.rho_u2(u_star);
         let unit = &e.unit;
-        let edges = unit.profiles.edges.clone();
+        let edges = unit.profiles().edges.clone();
         let r = e.rate;
         let wind_profile = self
             .wind(u_star, &e.wind_stress)

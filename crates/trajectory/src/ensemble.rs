@@ -97,6 +97,42 @@ pub fn fly_ensemble(
     liftoff_rate: f64,
     seed: u64,
 ) -> Result<Ensemble, TrajectoryError> {
+    let (hops, summary, profiles) = fly_all(physics, cfg, wind, samples, liftoff_rate, seed, true)?;
+    Ok(Ensemble {
+        hops,
+        profiles: profiles.expect("profiles were asked for"),
+        summary,
+    })
+}
+
+/// [`fly_ensemble`] without the height profiles: the same hops (bit for
+/// bit) and summary, for a caller that needs neither the profiles nor the
+/// grain-borne stress above the bed (e.g. the replacement capacity of a
+/// population in the clean log-law wind). The profile tally (the crossing
+/// of every bin edge) is about a quarter of an ensemble's time.
+pub fn fly_ensemble_hops(
+    physics: &Physics,
+    cfg: &TrajectoryConfig,
+    wind: &dyn WindProfile,
+    samples: &[LiftoffSample],
+    liftoff_rate: f64,
+    seed: u64,
+) -> Result<(Vec<Hop>, EnsembleSummary), TrajectoryError> {
+    let (hops, summary, _) = fly_all(physics, cfg, wind, samples, liftoff_rate, seed, false)?;
+    Ok((hops, summary))
+}
+
+/// The hops, their summary and (with `profiles`) the population's profiles.
+#[allow(clippy::type_complexity)]
+fn fly_all(
+    physics: &Physics,
+    cfg: &TrajectoryConfig,
+    wind: &dyn WindProfile,
+    samples: &[LiftoffSample],
+    liftoff_rate: f64,
+    seed: u64,
+    profiles: bool,
+) -> Result<(Vec<Hop>, EnsembleSummary, Option<Profiles>), TrajectoryError> {
     physics.validate()?;
     cfg.validate()?;
     check_non_negative("liftoff_rate", liftoff_rate)?;
@@ -136,7 +172,7 @@ pub fn fly_ensemble(
                     .then(|| aeolian_core::rng::stream(seed, &[TURBULENCE_STREAM, index as u64]));
                 let opts = FlyOptions {
                     noise: rng.as_mut(),
-                    profile: Some(&mut tally),
+                    profile: profiles.then_some(&mut tally),
                     ..Default::default()
                 };
                 let hop = fly_with(physics, cfg, wind, s.velocity, s.spin, opts).map_err(|e| {
@@ -158,7 +194,6 @@ pub fn fly_ensemble(
         tally.add(&t);
         hops.extend(h);
     }
-    let profiles = Profiles::new(&tally, physics.grain_mass());
     let summary = summarize(
         &hops,
         samples,
@@ -166,11 +201,8 @@ pub fn fly_ensemble(
         liftoff_rate,
         physics.grain_mass(),
     );
-    Ok(Ensemble {
-        hops,
-        profiles,
-        summary,
-    })
+    let profiles = profiles.then(|| Profiles::new(&tally, physics.grain_mass()));
+    Ok((hops, summary, profiles))
 }
 
 fn summarize(

@@ -40,7 +40,9 @@ pub mod wind;
 
 pub use config::TrajectoryConfig;
 pub use drag::{Drag, DragLaw, DragLawKind, terminal_velocity};
-pub use ensemble::{Ensemble, EnsembleSummary, LiftoffSample, fly_ensemble, sample_liftoffs};
+pub use ensemble::{
+    Ensemble, EnsembleSummary, LiftoffSample, fly_ensemble, fly_ensemble_hops, sample_liftoffs,
+};
 pub use error::TrajectoryError;
 pub use flight::{FlyOptions, Hop, Sample, fly, fly_with, free_flight, liftoff_velocity};
 pub use profile::{HeightGrid, ProfileTally, Profiles, Spacing};

@@ -381,6 +381,34 @@ fn ensembles_are_bit_identical_for_any_thread_count() {
 }
 
 #[test]
+fn ensembles_without_profiles_fly_the_same_hops() {
+    // the tally only reads the dense output of each step: leaving it out
+    // must not change a hop, its summary, or the random streams
+    let (p, cfg, wind, _) = typical();
+    let mut samples = trajectory::sample_liftoffs(150, 0.8, 45.0, 30.0, 5).unwrap();
+    for (k, s) in samples.iter_mut().enumerate() {
+        s.spin = 200.0 * (k % 7) as f64;
+        s.weight = 1.0 + (k % 3) as f64;
+    }
+    let turb = TrajectoryConfig {
+        turbulence: TurbulenceModel::RandomWalk,
+        ..cfg.clone()
+    };
+    let magnus = TrajectoryConfig {
+        magnus: true,
+        ..cfg.clone()
+    };
+    for cfg in [cfg, turb, magnus] {
+        let full = fly_ensemble(&p, &cfg, &wind, &samples, 3.0e3, 9).unwrap();
+        let (hops, summary) =
+            trajectory::fly_ensemble_hops(&p, &cfg, &wind, &samples, 3.0e3, 9).unwrap();
+        assert_eq!(hops, full.hops, "{:?}, magnus {}", cfg.turbulence, cfg.magnus);
+        assert_eq!(summary, full.summary);
+        assert!(summary.transport_rate > 0.0);
+    }
+}
+
+#[test]
 fn turbulence_needs_a_stream_and_changes_the_hops() {
     let (p, cfg, wind, v) = typical();
     let turb = TrajectoryConfig {
