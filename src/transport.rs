@@ -1,7 +1,7 @@
 //! Shared by `aeolian run` and `aeolian shields`: the splash function of a
 //! config, the impact threshold, a Q(u*) sweep, and its HDF5 output.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::Context;
 use steady::lawfit::{self, LawFit, QPoint};
@@ -10,17 +10,7 @@ use steady::{Problem, SteadyConfig, SteadyState, Threshold};
 
 use crate::config::Config;
 
-/// Resolve the splash-table path of `steady.table`: as given (relative to the
-/// working directory) if it exists, else relative to the source tree (so
-/// the shipped `data/splash_table.h5` is found from anywhere).
-pub fn resolve_table(path: &str) -> PathBuf {
-    let p = PathBuf::from(path);
-    if p.is_absolute() || p.exists() {
-        return p;
-    }
-    let in_tree = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    if in_tree.exists() { in_tree } else { p }
-}
+pub use steady::config::resolve_table;
 
 /// The config keys a table's physics depends on, beyond `[physics]`: a
 /// table built for other grains, fluid or dimension is another model.

@@ -23,8 +23,7 @@ fn bench(c: &mut Criterion) {
         TrajectoryConfig::default(),
         SteadyConfig::default(),
     );
-    let path = format!("{}/../../{}", env!("CARGO_MANIFEST_DIR"), cfg.table);
-    let table = splash::SplashTable::read_hdf5(std::path::Path::new(&path)).unwrap();
+    let table = splash::SplashTable::read_hdf5(&cfg.table_path()).unwrap();
     let p = Problem {
         physics: &physics,
         trajectory: &tcfg,

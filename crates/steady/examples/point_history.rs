@@ -31,11 +31,8 @@ fn main() {
         cfg.validate().expect("STEADY_SET");
     }
     let quiet = std::env::var("QUIET").is_ok();
-    // `steady.table` is relative to the workspace root; `steady.splash`
-    // picks the splash (the table by default)
-    if std::path::Path::new(&cfg.table).is_relative() {
-        cfg.table = format!("{}/../../{}", env!("CARGO_MANIFEST_DIR"), cfg.table);
-    }
+    // `steady.splash` picks the splash (the table by default; its relative
+    // path is found in the source tree, `SteadyConfig::table_path`)
     let splash = steady::load_splash(&cfg, &physics).unwrap();
     let p = Problem {
         physics: &physics,

@@ -3,6 +3,7 @@
 use aeolian_core::ConfigError;
 use aeolian_core::validate;
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 
 /// Which splash function the steady state uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -41,6 +42,20 @@ impl SplashSource {
     }
 }
 
+// The burn-in constants of the statistics over coupled generations (the
+// driver's errors and averages; the config check needs the latter).
+
+/// Coupled generations left out of the generation spread of `Q` and `R`
+/// ([`crate::driver::generation_errors`]): generation 0 flies the clean stage's population,
+/// bred in the log-law wind, and generation 1 its offspring, which still carry
+/// less flux than the stationary state (default config, shipped table, 48
+/// seeds, 24 generations: mean `Q(0.2 m/s)` 1.96 and 0.80 g/m/s at
+/// generations 0 and 1, 0.86-1.00 at every generation from 2 to 23;
+/// docs/steady.md, "Uncertainties").
+pub const SPREAD_BURN_IN: usize = 2;
+/// The generation spread is used from this many generations past the burn-in
+/// on (the default six generations give four).
+pub const SPREAD_MIN_GENERATIONS: usize = 3;
 /// Coupled generations left out of the averages of `steady.average_generations`:
 /// those not yet relaxed from the clean stage's population, bred in the
 /// log-law wind. Mean `Q` over 48 seeds and 24 generations, against the mean
@@ -63,7 +78,9 @@ pub struct SteadyConfig {
     /// Splash function: `table` (default), `synthetic`, `literature` or `fit`.
     pub splash: SplashSource,
     /// Path of the splash table (HDF5, docs/hdf5.md), used with `splash =
-    /// "table"` and (its fitted law) `splash = "fit"`.
+    /// "table"` and (its fitted law) `splash = "fit"`; a relative path that
+    /// does not exist from the working directory is taken from the source
+    /// tree ([`SteadyConfig::table_path`]).
     pub table: String,
     /// If set, every splash query uses this Shields number instead of the
     /// bed's `tau*_b` (the frozen-`tau*` comparison of MODEL.md §3).
@@ -159,7 +176,34 @@ impl Default for SteadyConfig {
     }
 }
 
+/// Resolve a splash-table path: as given if it is absolute or exists
+/// (relative to the working directory), else relative to the source tree
+/// this crate was built in, so that the shipped `data/splash_table.h5` is
+/// found from anywhere (the binary, the tests, the benches and the examples,
+/// whose working directories differ).
+pub fn resolve_table(path: &str) -> PathBuf {
+    let p = PathBuf::from(path);
+    if p.is_absolute() || p.exists() {
+        return p;
+    }
+    let in_tree = source_root().join(path);
+    if in_tree.exists() { in_tree } else { p }
+}
+
+/// The workspace root: two levels above this crate's manifest.
+fn source_root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .and_then(Path::parent)
+        .expect("crates/steady sits two levels below the workspace root")
+}
+
 impl SteadyConfig {
+    /// `table`, resolved ([`resolve_table`]).
+    pub fn table_path(&self) -> PathBuf {
+        resolve_table(&self.table)
+    }
+
     /// What a run reports as its splash (`splash_source`):
     /// [`SplashSource::describe`] of `steady.table`, and, with
     /// `steady.table_impacts` = k > 0, that only the first k impacts per
@@ -272,6 +316,28 @@ impl SteadyConfig {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn table_paths_resolve_from_the_working_directory_then_the_source_tree() {
+        // tests run in crates/steady, where `data/` does not exist
+        let shipped = "data/splash_table.h5";
+        assert!(!std::path::Path::new(shipped).exists());
+        let r = super::resolve_table(shipped);
+        assert!(r.is_absolute() && r.exists(), "{}", r.display());
+        assert!(r.ends_with(shipped) && !r.to_string_lossy().contains(".."));
+        // found from the working directory first
+        assert_eq!(
+            super::resolve_table("Cargo.toml"),
+            std::path::Path::new("Cargo.toml")
+        );
+        // a path found nowhere is kept as given, for the error to name it
+        assert_eq!(
+            super::resolve_table("no/such.h5"),
+            std::path::Path::new("no/such.h5")
+        );
+        let abs = "/no/such/table.h5";
+        assert_eq!(super::resolve_table(abs), std::path::Path::new(abs));
+    }
+
     #[test]
     fn the_splash_description_says_how_many_impacts_were_used() {
         let mut c = SteadyConfig {

@@ -154,18 +154,9 @@ pub use crate::search::{MAX_SECANT_STEP, WIND_TOLERANCE_FRACTION};
 /// independent population means.
 pub const POPULATION_NOISE_FACTOR: f64 = 4.242_640_687_119_285;
 
-/// Coupled generations left out of the generation spread of `Q` and `R`
-/// ([`generation_errors`]): generation 0 flies the clean stage's population,
-/// bred in the log-law wind, and generation 1 its offspring, which still carry
-/// less flux than the stationary state (default config, shipped table, 48
-/// seeds, 24 generations: mean `Q(0.2 m/s)` 1.96 and 0.80 g/m/s at
-/// generations 0 and 1, 0.86-1.00 at every generation from 2 to 23;
-/// docs/steady.md, "Uncertainties").
-pub const SPREAD_BURN_IN: usize = 2;
-/// The generation spread is used from this many generations past the burn-in
-/// on (the default six generations give four).
-pub const SPREAD_MIN_GENERATIONS: usize = 3;
-pub use crate::config::{AVERAGE_BURN_IN, AVERAGE_MIN_GENERATIONS};
+pub use crate::config::{
+    AVERAGE_BURN_IN, AVERAGE_MIN_GENERATIONS, SPREAD_BURN_IN, SPREAD_MIN_GENERATIONS,
+};
 
 /// Stage indices of the random streams.
 const STAGE_CLEAN: u64 = 1;
@@ -282,9 +273,17 @@ struct GenerationState {
     rate: f64,
     /// Transport rate `Q` \[kg m^-1 s^-1\].
     transport_rate: f64,
-    /// `R` x the unit concentration and mass-flux profiles (per bin).
-    concentration: Vec<f64>,
-    mass_flux: Vec<f64>,
+    /// `R` x the unit concentration and mass-flux profiles (per bin), kept
+    /// only for the generations `steady.average_generations` averages over.
+    profiles: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+/// The profiles of a generation the averages run over (kept for every
+/// generation from [`AVERAGE_BURN_IN`] on when averaging).
+fn averaged_profiles(g: &GenerationState) -> &(Vec<f64>, Vec<f64>) {
+    g.profiles
+        .as_ref()
+        .expect("an averaged generation keeps its profiles")
 }
 
 /// Element-wise mean of equally long vectors (at least one).
@@ -730,13 +729,11 @@ impl Problem<'_> {
             )? {
                 Solved::Root(e) => {
                     if g >= SPREAD_BURN_IN {
-                        let (concentration, mass_flux) = e.scaled_profiles();
                         run.generations.push(GenerationState {
                             generation: g,
                             rate: e.rate,
                             transport_rate: e.rate * e.unit.summary.transport_rate,
-                            concentration,
-                            mass_flux,
+                            profiles: averaged.then(|| e.scaled_profiles()),
                         });
                     }
                     e
@@ -844,8 +841,8 @@ impl Problem<'_> {
             (
                 g.iter().map(|x| x.rate).sum::<f64>() / k as f64,
                 g.iter().map(|x| x.transport_rate).sum::<f64>() / k as f64,
-                mean_of(g.iter().map(|x| x.concentration.as_slice())),
-                mean_of(g.iter().map(|x| x.mass_flux.as_slice())),
+                mean_of(g.iter().map(|x| averaged_profiles(x).0.as_slice())),
+                mean_of(g.iter().map(|x| averaged_profiles(x).1.as_slice())),
             )
         } else {
             let (c, m) = e.scaled_profiles();

@@ -199,7 +199,7 @@ pub fn sweep(problem: &Problem<'_>, u_stars: &[f64]) -> Result<Vec<SteadyState>,
 /// The splash table at `steady.table`, cut to its first
 /// `steady.table_impacts` impacts per cell when that is > 0.
 pub fn read_table(config: &SteadyConfig) -> Result<SplashTable, SteadyError> {
-    let table = SplashTable::read_hdf5(std::path::Path::new(&config.table))?;
+    let table = SplashTable::read_hdf5(&config.table_path())?;
     Ok(match config.table_impacts {
         0 => table,
         k => table.first_impacts(k)?,
@@ -222,7 +222,7 @@ pub fn load_splash(
         // The stored fit is that of the whole table; cut to its first
         // `table_impacts` impacts per cell, the table is fitted afresh.
         SplashSource::Fit => Box::new(match config.table_impacts {
-            0 => SplashFit::load(std::path::Path::new(&config.table))?,
+            0 => SplashFit::load(&config.table_path())?,
             _ => splash::fit_table(&read_table(config)?)?,
         }),
     })

@@ -521,8 +521,7 @@ fn default_config_physics_floors_with_the_shipped_table() {
         TrajectoryConfig::default(),
         SteadyConfig::default(),
     );
-    let path = format!("{}/../../{}", env!("CARGO_MANIFEST_DIR"), cfg.table);
-    let table = splash::SplashTable::read_hdf5(std::path::Path::new(&path)).unwrap();
+    let table = splash::SplashTable::read_hdf5(&cfg.table_path()).unwrap();
     let p = Problem {
         physics: &physics,
         trajectory: &tcfg,
@@ -583,15 +582,10 @@ fn secant_steps_are_bounded(p: &Problem<'_>) {
 
 #[test]
 fn table_impacts_keeps_the_first_impacts_of_every_cell() {
+    // the default's relative path, found in the source tree
     let full = SteadyConfig::default();
-    let path = format!("{}/../../{}", env!("CARGO_MANIFEST_DIR"), full.table);
-    let all = steady::read_table(&SteadyConfig {
-        table: path.clone(),
-        ..full.clone()
-    })
-    .unwrap();
+    let all = steady::read_table(&full).unwrap();
     let cut = steady::read_table(&SteadyConfig {
-        table: path,
         table_impacts: 2,
         ..full
     })
@@ -627,10 +621,7 @@ fn table_impacts_keeps_the_first_impacts_of_every_cell() {
 fn wide_table_finds_the_saltation_branch_at_high_u_star() {
     let (physics, tcfg) = (Physics::default(), TrajectoryConfig::default());
     let cfg = SteadyConfig {
-        table: format!(
-            "{}/../../data/splash_table_wide.h5",
-            env!("CARGO_MANIFEST_DIR")
-        ),
+        table: "data/splash_table_wide.h5".into(),
         ..SteadyConfig::default()
     };
     let table = steady::read_table(&cfg).unwrap();

@@ -402,7 +402,11 @@ fn ensembles_without_profiles_fly_the_same_hops() {
         let full = fly_ensemble(&p, &cfg, &wind, &samples, 3.0e3, 9).unwrap();
         let (hops, summary) =
             trajectory::fly_ensemble_hops(&p, &cfg, &wind, &samples, 3.0e3, 9).unwrap();
-        assert_eq!(hops, full.hops, "{:?}, magnus {}", cfg.turbulence, cfg.magnus);
+        assert_eq!(
+            hops, full.hops,
+            "{:?}, magnus {}",
+            cfg.turbulence, cfg.magnus
+        );
         assert_eq!(summary, full.summary);
         assert!(summary.transport_rate > 0.0);
     }
