@@ -196,6 +196,40 @@ struct Evaluation {
     splash_shields: f64,
 }
 
+/// The two winds the driver flies its populations in, as one concrete type
+/// so that the trajectory code is compiled for them (a predictable branch per
+/// evaluation of the wind instead of a virtual call).
+enum Wind {
+    /// The clean log law (no grain-borne stress).
+    Log(LogLaw),
+    /// The wind as the grains modify it.
+    Modified(ModifiedWind),
+}
+
+impl WindProfile for Wind {
+    #[inline]
+    fn speed(&self, z: f64) -> f64 {
+        match self {
+            Wind::Log(w) => w.speed(z),
+            Wind::Modified(w) => w.speed(z),
+        }
+    }
+
+    fn friction_velocity(&self, z: f64) -> Option<f64> {
+        match self {
+            Wind::Log(w) => w.friction_velocity(z),
+            Wind::Modified(w) => w.friction_velocity(z),
+        }
+    }
+
+    fn kink_height(&self) -> Option<f64> {
+        match self {
+            Wind::Log(w) => w.kink_height(),
+            Wind::Modified(w) => w.kink_height(),
+        }
+    }
+}
+
 /// The hops of one evaluation, their summary, and their profiles if flown
 /// with them.
 struct Flown {
@@ -322,12 +356,12 @@ impl Problem<'_> {
     }
 
     /// The wind whose grain-borne stress is `stress` (the log law if it is zero).
-    fn wind(&self, u_star: f64, stress: &[f64]) -> Result<Box<dyn WindProfile>, SteadyError> {
+    fn wind(&self, u_star: f64, stress: &[f64]) -> Result<Wind, SteadyError> {
         let p = self.physics;
         Ok(if stress.iter().all(|&t| t == 0.0) {
-            Box::new(LogLaw::new(u_star, p.von_karman, self.z0())?)
+            Wind::Log(LogLaw::new(u_star, p.von_karman, self.z0())?)
         } else {
-            Box::new(ModifiedWind::new(
+            Wind::Modified(ModifiedWind::new(
                 u_star,
                 p.von_karman,
                 self.z0(),
@@ -357,7 +391,7 @@ impl Problem<'_> {
         let p = self.physics;
         let rho_u2 = self.rho_u2(u_star);
         let wind = self.wind(u_star, &wind_stress)?;
-        let (t, w, s) = (self.trajectory, wind.as_ref(), self.seed);
+        let (t, w, s) = (self.trajectory, &wind, self.seed);
         let unit = if profiles {
             let e = trajectory::fly_ensemble(p, t, w, population, 1.0, s)?;
             Flown {

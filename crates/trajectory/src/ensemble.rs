@@ -89,10 +89,10 @@ pub struct Ensemble {
 /// the samples' distribution, on the height grid of `cfg`. `seed` seeds the
 /// turbulent fluctuations (unused without turbulence). Parallel (rayon) and
 /// bit-identical for any thread count.
-pub fn fly_ensemble(
+pub fn fly_ensemble<W: WindProfile + ?Sized>(
     physics: &Physics,
     cfg: &TrajectoryConfig,
-    wind: &dyn WindProfile,
+    wind: &W,
     samples: &[LiftoffSample],
     liftoff_rate: f64,
     seed: u64,
@@ -110,10 +110,10 @@ pub fn fly_ensemble(
 /// grain-borne stress above the bed (e.g. the replacement capacity of a
 /// population in the clean log-law wind). The profile tally (the crossing
 /// of every bin edge) is about a quarter of an ensemble's time.
-pub fn fly_ensemble_hops(
+pub fn fly_ensemble_hops<W: WindProfile + ?Sized>(
     physics: &Physics,
     cfg: &TrajectoryConfig,
-    wind: &dyn WindProfile,
+    wind: &W,
     samples: &[LiftoffSample],
     liftoff_rate: f64,
     seed: u64,
@@ -124,10 +124,10 @@ pub fn fly_ensemble_hops(
 
 /// The hops, their summary and (with `profiles`) the population's profiles.
 #[allow(clippy::type_complexity)]
-fn fly_all(
+fn fly_all<W: WindProfile + ?Sized>(
     physics: &Physics,
     cfg: &TrajectoryConfig,
-    wind: &dyn WindProfile,
+    wind: &W,
     samples: &[LiftoffSample],
     liftoff_rate: f64,
     seed: u64,

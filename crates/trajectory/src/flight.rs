@@ -132,10 +132,10 @@ pub fn liftoff_velocity(speed: f64, angle_deg: f64) -> Result<[f64; 2], Trajecto
 /// Fly one hop in `wind` from the lift-off velocity `liftoff` \[m/s\] with spin
 /// `spin` \[rad/s\] (used only with `trajectory.magnus`). Deterministic: with
 /// turbulence on, use [`fly_with`] and give a random stream.
-pub fn fly(
+pub fn fly<W: WindProfile + ?Sized>(
     physics: &Physics,
     cfg: &TrajectoryConfig,
-    wind: &dyn WindProfile,
+    wind: &W,
     liftoff: [f64; 2],
     spin: f64,
 ) -> Result<Hop, TrajectoryError> {
@@ -143,8 +143,8 @@ pub fn fly(
 }
 
 /// Right-hand side of the equation of motion, per unit mass.
-struct Motion<'w> {
-    wind: &'w dyn WindProfile,
+struct Motion<'w, W: WindProfile + ?Sized> {
+    wind: &'w W,
     drag: GrainDrag,
     /// `1 / (1 + C_M/s)`.
     inv_inertia: f64,
@@ -156,7 +156,7 @@ struct Motion<'w> {
     eddy: [f64; 2],
 }
 
-impl Motion<'_> {
+impl<W: WindProfile + ?Sized> Motion<'_, W> {
     #[inline]
     fn rhs(&self, y: &Vector) -> Vector {
         let w = [
@@ -193,10 +193,10 @@ fn check_inputs(
 }
 
 /// [`fly`] with options: a random stream for turbulence, a trace, a profile tally.
-pub fn fly_with(
+pub fn fly_with<W: WindProfile + ?Sized>(
     physics: &Physics,
     cfg: &TrajectoryConfig,
-    wind: &dyn WindProfile,
+    wind: &W,
     liftoff: [f64; 2],
     spin: f64,
     mut opts: FlyOptions<'_, '_>,
@@ -220,7 +220,7 @@ pub fn fly_with(
     };
     let mut next_eddy = f64::INFINITY;
     let new_eddy =
-        |motion: &mut Motion<'_>, rng: &mut Pcg64, z: f64| -> Result<f64, TrajectoryError> {
+        |motion: &mut Motion<'_, W>, rng: &mut Pcg64, z: f64| -> Result<f64, TrajectoryError> {
             let uf = motion
                 .wind
                 .friction_velocity(z)
