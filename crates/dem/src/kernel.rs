@@ -28,6 +28,9 @@ use crate::contact::{
 };
 use crate::space::Vect;
 
+#[cfg(target_arch = "x86_64")]
+mod pairs2d;
+
 mod sealed {
     pub trait Sealed {}
     impl Sealed for nalgebra::Const<2> {}
@@ -55,6 +58,22 @@ pub trait Dim<const D: usize>: sealed::Sealed {
     fn add_torque(t: &mut Vector3<f64>, m: Self::Spin);
     /// Half kick of a stored spin: `w += t c`.
     fn kick(w: &mut Vector3<f64>, t: &Vector3<f64>, c: f64);
+    /// The contact loop of the default sub-models (Hooke, no rolling
+    /// resistance): [`contact_loop_with`], or a bit-identical faster form of
+    /// it where this dimension has one (2D on x86-64: [`pairs2d`]).
+    #[inline]
+    fn hooke_loop(
+        law: &ContactLaw,
+        dt: f64,
+        pairs: &mut [Pair<D>],
+        g: KernelIn<'_, D>,
+        out: KernelOut<'_, D>,
+    ) -> (f64, usize, usize)
+    where
+        Self: Sized,
+    {
+        contact_loop_with::<D, Self, Hooke, false>(law, dt, pairs, g, out)
+    }
 }
 
 impl Dim<2> for Const<2> {
@@ -80,6 +99,18 @@ impl Dim<2> for Const<2> {
     #[inline(always)]
     fn kick(w: &mut Vector3<f64>, t: &Vector3<f64>, c: f64) {
         w[1] += t[1] * c;
+    }
+    #[cfg(target_arch = "x86_64")]
+    fn hooke_loop(
+        law: &ContactLaw,
+        dt: f64,
+        pairs: &mut [Pair<2>],
+        g: KernelIn<'_, 2>,
+        out: KernelOut<'_, 2>,
+    ) -> (f64, usize, usize) {
+        // SAFETY: SSE2 is part of the x86-64 baseline, which every x86-64
+        // CPU has (the target this is compiled for).
+        unsafe { pairs2d::contact_loop(law, dt, pairs, g, out) }
     }
 }
 
@@ -326,7 +357,7 @@ pub fn contact_loop<const D: usize, K: Dim<D>>(
     out: KernelOut<'_, D>,
 ) -> (f64, usize, usize) {
     match (law.hertz.is_some(), law.rolling.is_some()) {
-        (false, false) => contact_loop_with::<D, K, Hooke, false>(law, dt, pairs, g, out),
+        (false, false) => K::hooke_loop(law, dt, pairs, g, out),
         (false, true) => contact_loop_with::<D, K, Hooke, true>(law, dt, pairs, g, out),
         (true, false) => contact_loop_with::<D, K, Hertz, false>(law, dt, pairs, g, out),
         (true, true) => contact_loop_with::<D, K, Hertz, true>(law, dt, pairs, g, out),
