@@ -15,9 +15,9 @@
 //! chain keep twice as many in flight (docs/performance.md).
 
 use core::arch::x86_64::{
-    __m128d, _mm_add_pd, _mm_cmpgt_pd, _mm_cmplt_pd, _mm_div_pd, _mm_max_pd, _mm_movemask_pd,
-    _mm_mul_pd, _mm_set_pd, _mm_set1_pd, _mm_setzero_pd, _mm_sqrt_pd, _mm_storeu_pd, _mm_sub_pd,
-    _mm_xor_pd,
+    __m128d, _mm_add_pd, _mm_cmpgt_pd, _mm_cmplt_pd, _mm_cvtsd_f64, _mm_div_pd, _mm_loadu_pd,
+    _mm_max_pd, _mm_movemask_pd, _mm_mul_pd, _mm_set_pd, _mm_set1_pd, _mm_setzero_pd, _mm_sqrt_pd,
+    _mm_storeu_pd, _mm_sub_pd, _mm_unpackhi_pd, _mm_unpacklo_pd, _mm_xor_pd,
 };
 
 use nalgebra::Const;
@@ -52,6 +52,32 @@ fn neg(a: __m128d) -> __m128d {
 #[target_feature(enable = "sse2")]
 fn lanes(a: f64, b: f64) -> __m128d {
     _mm_set_pd(b, a)
+}
+/// A 2-vector `[x, z]` in one register.
+#[inline]
+#[target_feature(enable = "sse2")]
+fn load(v: &Vect<2>) -> __m128d {
+    // SAFETY: a `Vect<2>` is two contiguous f64, the 16 bytes read.
+    unsafe { _mm_loadu_pd(v.as_ptr()) }
+}
+#[inline]
+#[target_feature(enable = "sse2")]
+fn store(v: &mut Vect<2>, x: __m128d) {
+    // SAFETY: as in `load`, the 16 bytes written.
+    unsafe { _mm_storeu_pd(v.as_mut_ptr(), x) }
+}
+/// The x and z lanes of two 2-vectors `[xa, za]`, `[xb, zb]`: `([xa, xb],
+/// [za, zb])`; applied to the lanes, it turns them back into the vectors.
+#[inline]
+#[target_feature(enable = "sse2")]
+fn transpose(a: __m128d, b: __m128d) -> (__m128d, __m128d) {
+    (_mm_unpacklo_pd(a, b), _mm_unpackhi_pd(a, b))
+}
+/// Lane 0 and lane 1.
+#[inline]
+#[target_feature(enable = "sse2")]
+fn split(v: __m128d) -> [f64; 2] {
+    [_mm_cvtsd_f64(v), _mm_cvtsd_f64(_mm_unpackhi_pd(v, v))]
 }
 #[inline]
 #[target_feature(enable = "sse2")]
@@ -90,14 +116,10 @@ pub(super) fn contact_loop(
         let (ia, ja, ib, jb) = (a.i as usize, a.j as usize, b.i as usize, b.j as usize);
         assert!(ia < n && ja < n && ib < n && jb < n);
         // r = x_i - (x_j + shift), dv = v_i - v_j, per component
-        let rx = sub(
-            lanes(pos[ia][0], pos[ib][0]),
-            add(lanes(pos[ja][0], pos[jb][0]), lanes(a.shift[0], b.shift[0])),
-        );
-        let rz = sub(
-            lanes(pos[ia][1], pos[ib][1]),
-            add(lanes(pos[ja][1], pos[jb][1]), lanes(a.shift[1], b.shift[1])),
-        );
+        let (pix, piz) = transpose(load(&pos[ia]), load(&pos[ib]));
+        let (pjx, pjz) = transpose(load(&pos[ja]), load(&pos[jb]));
+        let (shx, shz) = transpose(load(&a.shift), load(&b.shift));
+        let (rx, rz) = (sub(pix, add(pjx, shx)), sub(piz, add(pjz, shz)));
         let (ri, rj) = (lanes(radius[ia], radius[ib]), lanes(radius[ja], radius[jb]));
         let d2 = add(mul(rx, rx), mul(rz, rz));
         let sum_r = add(ri, rj);
@@ -117,20 +139,16 @@ pub(super) fn contact_loop(
             mul(lanes(omega[ja][1], omega[jb][1]), aj),
         );
         // v_c = dv - (w n_z, -(w n_x))
-        let vcx = sub(
-            sub(lanes(vel[ia][0], vel[ib][0]), lanes(vel[ja][0], vel[jb][0])),
-            mul(w, nz),
-        );
-        let vcz = sub(
-            sub(lanes(vel[ia][1], vel[ib][1]), lanes(vel[ja][1], vel[jb][1])),
-            neg(mul(w, nx)),
-        );
+        let (vix, viz) = transpose(load(&vel[ia]), load(&vel[ib]));
+        let (vjx, vjz) = transpose(load(&vel[ja]), load(&vel[jb]));
+        let vcx = sub(sub(vix, vjx), mul(w, nz));
+        let vcz = sub(sub(viz, vjz), neg(mul(w, nx)));
         let vn = add(mul(vcx, nx), mul(vcz, nz));
         let (vtx, vtz) = (sub(vcx, mul(nx, vn)), sub(vcz, mul(nz, vn)));
         // normal_force: max(k_n delta + gamma_n delta_dot, 0), delta_dot = -v_n
         let fnm = _mm_max_pd(add(mul(kn, delta), mul(gamma_n, neg(vn))), _mm_setzero_pd());
         // tangential_force: project, stretch, trial force
-        let (xix, xiz) = (lanes(a.xi[0], b.xi[0]), lanes(a.xi[1], b.xi[1]));
+        let (xix, xiz) = transpose(load(&a.xi), load(&b.xi));
         let xn = add(mul(xix, nx), mul(xiz, nz));
         let (xix, xiz) = (sub(xix, mul(nx, xn)), sub(xiz, mul(nz, xn)));
         let (xix, xiz) = (add(xix, mul(vtx, step)), add(xiz, mul(vtz, step)));
@@ -139,10 +157,11 @@ pub(super) fn contact_loop(
         let fmax = mul(mu, fnm);
         let f2 = add(mul(ftx, ftx), mul(ftz, ftz));
         let sliding = _mm_movemask_pd(_mm_cmpgt_pd(f2, mul(fmax, fmax))) & touching;
-        let (mut xi_x, mut xi_z) = (unpack(xix), unpack(xiz));
+        let (mut xix, mut xiz) = (xix, xiz);
         if sliding != 0 {
             // the Coulomb limit, lane by lane, by the scalar code's operations
             let (mut fx, mut fz) = (unpack(ftx), unpack(ftz));
+            let (mut xi_x, mut xi_z) = (unpack(xix), unpack(xiz));
             let (vx, vz, fm, f2) = (unpack(vtx), unpack(vtz), unpack(fmax), unpack(f2));
             for l in 0..2 {
                 if sliding & (1 << l) == 0 {
@@ -161,28 +180,29 @@ pub(super) fn contact_loop(
                 (fx[l], fz[l], xi_x[l], xi_z[l]) = (ft[0], ft[1], xi[0], xi[1]);
             }
             (ftx, ftz) = (lanes(fx[0], fx[1]), lanes(fz[0], fz[1]));
+            (xix, xiz) = (lanes(xi_x[0], xi_x[1]), lanes(xi_z[0], xi_z[1]));
         }
         // moment (n x f)_y = n_z f_x - n_x f_z; torques -(tq a_i), -(tq a_j)
         let tq = sub(mul(nz, ftx), mul(nx, ftz));
-        let (ti, tj) = (unpack(neg(mul(tq, ai))), unpack(neg(mul(tq, aj))));
-        let (fx, fz) = (
-            unpack(add(mul(nx, fnm), ftx)),
-            unpack(add(mul(nz, fnm), ftz)),
-        );
-        let delta = unpack(delta);
+        let (ti, tj) = (split(neg(mul(tq, ai))), split(neg(mul(tq, aj))));
+        let f = transpose(add(mul(nx, fnm), ftx), add(mul(nz, fnm), ftz));
+        let xi = transpose(xix, xiz);
+        let delta = split(delta);
         for (l, p) in [a, b].into_iter().enumerate() {
             if touching & (1 << l) == 0 {
                 p.xi = Vect::zeros();
                 continue;
             }
             let (i, j) = (p.i as usize, p.j as usize);
-            p.xi = Vect::<2>::new(xi_x[l], xi_z[l]);
+            let (f, xi) = if l == 0 { (f.0, xi.0) } else { (f.1, xi.1) };
+            store(&mut p.xi, xi);
             if delta[l] > max_ov.0 {
                 max_ov = (delta[l], i, j);
             }
-            let f = Vect::<2>::new(fx[l], fz[l]);
-            force[i] += f;
-            force[j] -= f;
+            let fi = add(load(&force[i]), f);
+            store(&mut force[i], fi);
+            let fj = sub(load(&force[j]), f);
+            store(&mut force[j], fj);
             torque[i][1] += ti[l];
             torque[j][1] += tj[l];
             contacts[i] += 1;
