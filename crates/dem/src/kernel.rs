@@ -108,9 +108,7 @@ impl Dim<2> for Const<2> {
         g: KernelIn<'_, 2>,
         out: KernelOut<'_, 2>,
     ) -> (f64, usize, usize) {
-        // SAFETY: SSE2 is part of the x86-64 baseline, which every x86-64
-        // CPU has (the target this is compiled for).
-        unsafe { pairs2d::contact_loop(law, dt, pairs, g, out) }
+        pairs2d::contact_loop(law, dt, pairs, g, out)
     }
 }
 

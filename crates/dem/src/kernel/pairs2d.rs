@@ -1,24 +1,23 @@
 //! The 2D contact loop of the default sub-models (Hooke normal force with
 //! its dashpot, the history tangential spring with its Coulomb limit, no
-//! rolling resistance), two pairs of the Verlet list at a time, one in each
-//! lane of an SSE2 register (x86-64; elsewhere the generic loop runs).
+//! rolling resistance), several pairs of the Verlet list at a time, one in
+//! each lane of a SIMD register: four with AVX where the CPU has it (found at
+//! run time), else two with SSE2, which every x86-64 CPU has (x86-64 only;
+//! elsewhere the generic loop runs).
 //!
 //! Bit-identical to the generic loop ([`super::contact_loop_with`] with
-//! [`super::Hooke`]): every lane performs [`super::pair_force_with`]'s
-//! floating-point operations in the same order, SSE2's add, subtract,
-//! multiply, divide, square root and maximum are the same IEEE-754
-//! operations as the scalar ones, the rare sliding contacts are limited by
-//! the scalar code itself, and the pairs' forces, torques and contact counts
-//! are added to the grains in list order. What changes is the number of
-//! instructions per pair: the loop is bound by the latency of each pair's
-//! chain (a square root, a division, the spring), and two pairs in one
-//! chain keep twice as many in flight (docs/performance.md).
+//! [`super::Hooke`]), whichever width runs: every lane performs
+//! [`super::pair_force_with`]'s floating-point operations in the same order,
+//! the SIMD add, subtract, multiply, divide, square root and maximum are the
+//! same IEEE-754 operations as the scalar ones (no fused multiply-add), the
+//! rare sliding contacts are limited by the scalar code itself, and the
+//! pairs' forces, torques and contact counts are added to the grains in list
+//! order. What changes is the number of instructions per pair: the loop is
+//! bound by the latency of each pair's chain (a square root, a division,
+//! the spring), and one chain for several pairs keeps more of them in
+//! flight (docs/performance.md).
 
-use core::arch::x86_64::{
-    __m128d, _mm_add_pd, _mm_cmpgt_pd, _mm_cmplt_pd, _mm_cvtsd_f64, _mm_div_pd, _mm_loadu_pd,
-    _mm_max_pd, _mm_movemask_pd, _mm_mul_pd, _mm_set_pd, _mm_set1_pd, _mm_setzero_pd, _mm_sqrt_pd,
-    _mm_storeu_pd, _mm_sub_pd, _mm_unpackhi_pd, _mm_unpacklo_pd, _mm_xor_pd,
-};
+use core::arch::x86_64::*;
 
 use nalgebra::Const;
 
@@ -26,71 +25,234 @@ use super::{Hooke, KernelIn, KernelOut, Pair, PairState, pair_force_with};
 use crate::contact::ContactLaw;
 use crate::space::Vect;
 
-#[inline]
-#[target_feature(enable = "sse2")]
-fn add(a: __m128d, b: __m128d) -> __m128d {
-    _mm_add_pd(a, b)
-}
-#[inline]
-#[target_feature(enable = "sse2")]
-fn sub(a: __m128d, b: __m128d) -> __m128d {
-    _mm_sub_pd(a, b)
-}
-#[inline]
-#[target_feature(enable = "sse2")]
-fn mul(a: __m128d, b: __m128d) -> __m128d {
-    _mm_mul_pd(a, b)
-}
-/// `-a`: the sign bit flipped, as the scalar `-a` (not `0 - a`).
-#[inline]
-#[target_feature(enable = "sse2")]
-fn neg(a: __m128d) -> __m128d {
-    _mm_xor_pd(a, _mm_set1_pd(-0.0))
-}
-/// Lane 0 from pair `a`, lane 1 from pair `b`.
-#[inline]
-#[target_feature(enable = "sse2")]
-fn lanes(a: f64, b: f64) -> __m128d {
-    _mm_set_pd(b, a)
-}
-/// A 2-vector `[x, z]` in one register.
-#[inline]
-#[target_feature(enable = "sse2")]
-fn load(v: &Vect<2>) -> __m128d {
-    // SAFETY: a `Vect<2>` is two contiguous f64, the 16 bytes read.
-    unsafe { _mm_loadu_pd(v.as_ptr()) }
-}
-#[inline]
-#[target_feature(enable = "sse2")]
-fn store(v: &mut Vect<2>, x: __m128d) {
-    // SAFETY: as in `load`, the 16 bytes written.
-    unsafe { _mm_storeu_pd(v.as_mut_ptr(), x) }
-}
-/// The x and z lanes of two 2-vectors `[xa, za]`, `[xb, zb]`: `([xa, xb],
-/// [za, zb])`; applied to the lanes, it turns them back into the vectors.
-#[inline]
-#[target_feature(enable = "sse2")]
-fn transpose(a: __m128d, b: __m128d) -> (__m128d, __m128d) {
-    (_mm_unpacklo_pd(a, b), _mm_unpackhi_pd(a, b))
-}
-/// Lane 0 and lane 1.
-#[inline]
-#[target_feature(enable = "sse2")]
-fn split(v: __m128d) -> [f64; 2] {
-    [_mm_cvtsd_f64(v), _mm_cvtsd_f64(_mm_unpackhi_pd(v, v))]
-}
-#[inline]
-#[target_feature(enable = "sse2")]
-fn unpack(v: __m128d) -> [f64; 2] {
-    let mut out = [0.0; 2];
-    // SAFETY: `out` holds two f64, the 16 bytes the unaligned store writes.
-    unsafe { _mm_storeu_pd(out.as_mut_ptr(), v) };
-    out
+/// `N` lanes of f64 in one register: the operations the loop needs. Every
+/// method is `unsafe` to call outside the loop instance compiled for its
+/// instruction set ([`contact_loop_sse2`], [`contact_loop_avx`]), into which
+/// it is inlined.
+trait Lanes<const N: usize>: Copy {
+    fn splat(x: f64) -> Self;
+    fn of(x: [f64; N]) -> Self;
+    fn to(self) -> [f64; N];
+    fn add(self, b: Self) -> Self;
+    fn sub(self, b: Self) -> Self;
+    fn mul(self, b: Self) -> Self;
+    fn div(self, b: Self) -> Self;
+    fn sqrt(self) -> Self;
+    /// `max(self, 0)` as `maxpd`: `self` if it is above 0, else 0.
+    fn max0(self) -> Self;
+    /// `-self`: the sign bit flipped, as the scalar `-x` (not `0 - x`).
+    fn neg(self) -> Self;
+    /// Bit `l` set where lane `l` of `self` is below `b`.
+    fn lt(self, b: Self) -> u32;
+    /// Bit `l` set where lane `l` of `self` is above `b`.
+    fn gt(self, b: Self) -> u32;
+    /// The x and z lanes of `N` 2-vectors.
+    fn gather(v: [&Vect<2>; N]) -> (Self, Self);
+    /// The `N` 2-vectors of x and z lanes.
+    fn scatter(x: Self, z: Self) -> [Vect<2>; N];
 }
 
-/// [`super::contact_loop_with`]`::<2, Const<2>, Hooke, false>`, two pairs at a time.
-#[target_feature(enable = "sse2")]
+#[derive(Clone, Copy)]
+struct Sse2(__m128d);
+
+// SAFETY (every `unsafe` block of this impl): SSE2 is part of the x86-64
+// baseline; the loads and stores touch the 16 bytes of a `Vect<2>` or an
+// `[f64; 2]`.
+impl Lanes<2> for Sse2 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Sse2(unsafe { _mm_set1_pd(x) })
+    }
+    #[inline(always)]
+    fn of(x: [f64; 2]) -> Self {
+        Sse2(unsafe { _mm_set_pd(x[1], x[0]) })
+    }
+    #[inline(always)]
+    fn to(self) -> [f64; 2] {
+        let mut out = [0.0; 2];
+        unsafe { _mm_storeu_pd(out.as_mut_ptr(), self.0) };
+        out
+    }
+    #[inline(always)]
+    fn add(self, b: Self) -> Self {
+        Sse2(unsafe { _mm_add_pd(self.0, b.0) })
+    }
+    #[inline(always)]
+    fn sub(self, b: Self) -> Self {
+        Sse2(unsafe { _mm_sub_pd(self.0, b.0) })
+    }
+    #[inline(always)]
+    fn mul(self, b: Self) -> Self {
+        Sse2(unsafe { _mm_mul_pd(self.0, b.0) })
+    }
+    #[inline(always)]
+    fn div(self, b: Self) -> Self {
+        Sse2(unsafe { _mm_div_pd(self.0, b.0) })
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Sse2(unsafe { _mm_sqrt_pd(self.0) })
+    }
+    #[inline(always)]
+    fn max0(self) -> Self {
+        Sse2(unsafe { _mm_max_pd(self.0, _mm_setzero_pd()) })
+    }
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Sse2(unsafe { _mm_xor_pd(self.0, _mm_set1_pd(-0.0)) })
+    }
+    #[inline(always)]
+    fn lt(self, b: Self) -> u32 {
+        unsafe { _mm_movemask_pd(_mm_cmplt_pd(self.0, b.0)) as u32 }
+    }
+    #[inline(always)]
+    fn gt(self, b: Self) -> u32 {
+        unsafe { _mm_movemask_pd(_mm_cmpgt_pd(self.0, b.0)) as u32 }
+    }
+    #[inline(always)]
+    fn gather(v: [&Vect<2>; 2]) -> (Self, Self) {
+        unsafe {
+            let (a, b) = (_mm_loadu_pd(v[0].as_ptr()), _mm_loadu_pd(v[1].as_ptr()));
+            (Sse2(_mm_unpacklo_pd(a, b)), Sse2(_mm_unpackhi_pd(a, b)))
+        }
+    }
+    #[inline(always)]
+    fn scatter(x: Self, z: Self) -> [Vect<2>; 2] {
+        let (a, b) = unsafe { (_mm_unpacklo_pd(x.0, z.0), _mm_unpackhi_pd(x.0, z.0)) };
+        [Sse2(a).to().into(), Sse2(b).to().into()]
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Avx(__m256d);
+
+// SAFETY (every `unsafe` block of this impl): only reached through
+// [`contact_loop_avx`], which runs only where the CPU has AVX (detected at
+// run time); the loads and stores touch the bytes of `Vect<2>`s and
+// `[f64; 4]`s.
+impl Lanes<4> for Avx {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Avx(unsafe { _mm256_set1_pd(x) })
+    }
+    #[inline(always)]
+    fn of(x: [f64; 4]) -> Self {
+        Avx(unsafe { _mm256_set_pd(x[3], x[2], x[1], x[0]) })
+    }
+    #[inline(always)]
+    fn to(self) -> [f64; 4] {
+        let mut out = [0.0; 4];
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+        out
+    }
+    #[inline(always)]
+    fn add(self, b: Self) -> Self {
+        Avx(unsafe { _mm256_add_pd(self.0, b.0) })
+    }
+    #[inline(always)]
+    fn sub(self, b: Self) -> Self {
+        Avx(unsafe { _mm256_sub_pd(self.0, b.0) })
+    }
+    #[inline(always)]
+    fn mul(self, b: Self) -> Self {
+        Avx(unsafe { _mm256_mul_pd(self.0, b.0) })
+    }
+    #[inline(always)]
+    fn div(self, b: Self) -> Self {
+        Avx(unsafe { _mm256_div_pd(self.0, b.0) })
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Avx(unsafe { _mm256_sqrt_pd(self.0) })
+    }
+    #[inline(always)]
+    fn max0(self) -> Self {
+        Avx(unsafe { _mm256_max_pd(self.0, _mm256_setzero_pd()) })
+    }
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Avx(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
+    }
+    #[inline(always)]
+    fn lt(self, b: Self) -> u32 {
+        unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(self.0, b.0)) as u32 }
+    }
+    #[inline(always)]
+    fn gt(self, b: Self) -> u32 {
+        unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(self.0, b.0)) as u32 }
+    }
+    #[inline(always)]
+    fn gather(v: [&Vect<2>; 4]) -> (Self, Self) {
+        unsafe {
+            // [x0 z0 | x2 z2] and [x1 z1 | x3 z3], then unpack within halves
+            let lo = _mm256_loadu2_m128d(v[2].as_ptr(), v[0].as_ptr());
+            let hi = _mm256_loadu2_m128d(v[3].as_ptr(), v[1].as_ptr());
+            (
+                Avx(_mm256_unpacklo_pd(lo, hi)),
+                Avx(_mm256_unpackhi_pd(lo, hi)),
+            )
+        }
+    }
+    #[inline(always)]
+    fn scatter(x: Self, z: Self) -> [Vect<2>; 4] {
+        // [x0 z0 | x2 z2] and [x1 z1 | x3 z3]
+        let (a, b) = unsafe { (_mm256_unpacklo_pd(x.0, z.0), _mm256_unpackhi_pd(x.0, z.0)) };
+        let (a, b) = (Avx(a).to(), Avx(b).to());
+        [
+            Vect::<2>::new(a[0], a[1]),
+            Vect::<2>::new(b[0], b[1]),
+            Vect::<2>::new(a[2], a[3]),
+            Vect::<2>::new(b[2], b[3]),
+        ]
+    }
+}
+
+/// [`super::contact_loop_with`]`::<2, Const<2>, Hooke, false>`, as fast as
+/// the CPU allows (the same bits on every x86-64 CPU).
 pub(super) fn contact_loop(
+    law: &ContactLaw,
+    dt: f64,
+    pairs: &mut [Pair<2>],
+    g: KernelIn<'_, 2>,
+    out: KernelOut<'_, 2>,
+) -> (f64, usize, usize) {
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX.
+        unsafe { contact_loop_avx(law, dt, pairs, g, out) }
+    } else {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { contact_loop_sse2(law, dt, pairs, g, out) }
+    }
+}
+
+/// [`lanes_loop`] two pairs at a time.
+#[target_feature(enable = "sse2")]
+fn contact_loop_sse2(
+    law: &ContactLaw,
+    dt: f64,
+    pairs: &mut [Pair<2>],
+    g: KernelIn<'_, 2>,
+    out: KernelOut<'_, 2>,
+) -> (f64, usize, usize) {
+    lanes_loop::<2, Sse2>(law, dt, pairs, g, out)
+}
+
+/// [`lanes_loop`] four pairs at a time.
+#[target_feature(enable = "avx")]
+fn contact_loop_avx(
+    law: &ContactLaw,
+    dt: f64,
+    pairs: &mut [Pair<2>],
+    g: KernelIn<'_, 2>,
+    out: KernelOut<'_, 2>,
+) -> (f64, usize, usize) {
+    lanes_loop::<4, Avx>(law, dt, pairs, g, out)
+}
+
+/// The loop, `N` pairs at a time in the lanes of `L`, the remainder by the
+/// scalar kernel.
+#[inline(always)]
+fn lanes_loop<const N: usize, L: Lanes<N>>(
     law: &ContactLaw,
     dt: f64,
     pairs: &mut [Pair<2>],
@@ -105,65 +267,62 @@ pub(super) fn contact_loop(
         &mut out.contacts[..n],
     );
     let mut max_ov = (0.0f64, 0usize, 0usize);
-    let (kn, gamma_n) = (_mm_set1_pd(law.kn), _mm_set1_pd(law.gamma_n));
-    let (kt, gamma_t) = (_mm_set1_pd(law.kt), _mm_set1_pd(law.gamma_t));
-    let (mu, step, half) = (_mm_set1_pd(law.mu), _mm_set1_pd(dt), _mm_set1_pd(0.5));
-    let mut chunks = pairs.chunks_exact_mut(2);
-    for two in &mut chunks {
-        let [a, b] = two else {
-            unreachable!("chunks of two")
-        };
-        let (ia, ja, ib, jb) = (a.i as usize, a.j as usize, b.i as usize, b.j as usize);
-        assert!(ia < n && ja < n && ib < n && jb < n);
+    let (kn, gamma_n) = (L::splat(law.kn), L::splat(law.gamma_n));
+    let (kt, gamma_t) = (L::splat(law.kt), L::splat(law.gamma_t));
+    let (mu, step, half) = (L::splat(law.mu), L::splat(dt), L::splat(0.5));
+    let mut chunks = pairs.chunks_exact_mut(N);
+    for chunk in &mut chunks {
+        let ij: [(usize, usize); N] =
+            std::array::from_fn(|l| (chunk[l].i as usize, chunk[l].j as usize));
+        assert!(ij.iter().all(|&(i, j)| i < n && j < n));
         // r = x_i - (x_j + shift), dv = v_i - v_j, per component
-        let (pix, piz) = transpose(load(&pos[ia]), load(&pos[ib]));
-        let (pjx, pjz) = transpose(load(&pos[ja]), load(&pos[jb]));
-        let (shx, shz) = transpose(load(&a.shift), load(&b.shift));
-        let (rx, rz) = (sub(pix, add(pjx, shx)), sub(piz, add(pjz, shz)));
-        let (ri, rj) = (lanes(radius[ia], radius[ib]), lanes(radius[ja], radius[jb]));
-        let d2 = add(mul(rx, rx), mul(rz, rz));
-        let sum_r = add(ri, rj);
-        let touching = _mm_movemask_pd(_mm_cmplt_pd(d2, mul(sum_r, sum_r)));
+        let (pix, piz) = L::gather(std::array::from_fn(|l| &pos[ij[l].0]));
+        let (pjx, pjz) = L::gather(std::array::from_fn(|l| &pos[ij[l].1]));
+        let (shx, shz) = L::gather(std::array::from_fn(|l| &chunk[l].shift));
+        let (rx, rz) = (pix.sub(pjx.add(shx)), piz.sub(pjz.add(shz)));
+        let ri = L::of(std::array::from_fn(|l| radius[ij[l].0]));
+        let rj = L::of(std::array::from_fn(|l| radius[ij[l].1]));
+        let d2 = rx.mul(rx).add(rz.mul(rz));
+        let sum_r = ri.add(rj);
+        let touching = d2.lt(sum_r.mul(sum_r));
         if touching == 0 {
-            a.xi = Vect::zeros();
-            b.xi = Vect::zeros();
+            for p in chunk.iter_mut() {
+                p.xi = Vect::zeros();
+            }
             continue;
         }
-        let dist = _mm_sqrt_pd(d2);
-        let delta = sub(sum_r, dist);
-        let (nx, nz) = (_mm_div_pd(rx, dist), _mm_div_pd(rz, dist));
-        let hd = mul(half, delta);
-        let (ai, aj) = (sub(ri, hd), sub(rj, hd));
-        let w = add(
-            mul(lanes(omega[ia][1], omega[ib][1]), ai),
-            mul(lanes(omega[ja][1], omega[jb][1]), aj),
-        );
+        let dist = d2.sqrt();
+        let delta = sum_r.sub(dist);
+        let (nx, nz) = (rx.div(dist), rz.div(dist));
+        let hd = half.mul(delta);
+        let (ai, aj) = (ri.sub(hd), rj.sub(hd));
+        let spin_i = L::of(std::array::from_fn(|l| omega[ij[l].0][1]));
+        let spin_j = L::of(std::array::from_fn(|l| omega[ij[l].1][1]));
+        let w = spin_i.mul(ai).add(spin_j.mul(aj));
         // v_c = dv - (w n_z, -(w n_x))
-        let (vix, viz) = transpose(load(&vel[ia]), load(&vel[ib]));
-        let (vjx, vjz) = transpose(load(&vel[ja]), load(&vel[jb]));
-        let vcx = sub(sub(vix, vjx), mul(w, nz));
-        let vcz = sub(sub(viz, vjz), neg(mul(w, nx)));
-        let vn = add(mul(vcx, nx), mul(vcz, nz));
-        let (vtx, vtz) = (sub(vcx, mul(nx, vn)), sub(vcz, mul(nz, vn)));
+        let (vix, viz) = L::gather(std::array::from_fn(|l| &vel[ij[l].0]));
+        let (vjx, vjz) = L::gather(std::array::from_fn(|l| &vel[ij[l].1]));
+        let vcx = vix.sub(vjx).sub(w.mul(nz));
+        let vcz = viz.sub(vjz).sub(w.mul(nx).neg());
+        let vn = vcx.mul(nx).add(vcz.mul(nz));
+        let (vtx, vtz) = (vcx.sub(nx.mul(vn)), vcz.sub(nz.mul(vn)));
         // normal_force: max(k_n delta + gamma_n delta_dot, 0), delta_dot = -v_n
-        let fnm = _mm_max_pd(add(mul(kn, delta), mul(gamma_n, neg(vn))), _mm_setzero_pd());
+        let fnm = kn.mul(delta).add(gamma_n.mul(vn.neg())).max0();
         // tangential_force: project, stretch, trial force
-        let (xix, xiz) = transpose(load(&a.xi), load(&b.xi));
-        let xn = add(mul(xix, nx), mul(xiz, nz));
-        let (xix, xiz) = (sub(xix, mul(nx, xn)), sub(xiz, mul(nz, xn)));
-        let (xix, xiz) = (add(xix, mul(vtx, step)), add(xiz, mul(vtz, step)));
-        let mut ftx = sub(neg(mul(xix, kt)), mul(vtx, gamma_t));
-        let mut ftz = sub(neg(mul(xiz, kt)), mul(vtz, gamma_t));
-        let fmax = mul(mu, fnm);
-        let f2 = add(mul(ftx, ftx), mul(ftz, ftz));
-        let sliding = _mm_movemask_pd(_mm_cmpgt_pd(f2, mul(fmax, fmax))) & touching;
-        let (mut xix, mut xiz) = (xix, xiz);
+        let (xix, xiz) = L::gather(std::array::from_fn(|l| &chunk[l].xi));
+        let xn = xix.mul(nx).add(xiz.mul(nz));
+        let (xix, xiz) = (xix.sub(nx.mul(xn)), xiz.sub(nz.mul(xn)));
+        let (mut xix, mut xiz) = (xix.add(vtx.mul(step)), xiz.add(vtz.mul(step)));
+        let mut ftx = xix.mul(kt).neg().sub(vtx.mul(gamma_t));
+        let mut ftz = xiz.mul(kt).neg().sub(vtz.mul(gamma_t));
+        let fmax = mu.mul(fnm);
+        let f2 = ftx.mul(ftx).add(ftz.mul(ftz));
+        let sliding = f2.gt(fmax.mul(fmax)) & touching;
         if sliding != 0 {
             // the Coulomb limit, lane by lane, by the scalar code's operations
-            let (mut fx, mut fz) = (unpack(ftx), unpack(ftz));
-            let (mut xi_x, mut xi_z) = (unpack(xix), unpack(xiz));
-            let (vx, vz, fm, f2) = (unpack(vtx), unpack(vtz), unpack(fmax), unpack(f2));
-            for l in 0..2 {
+            let (mut fx, mut fz, mut xi_x, mut xi_z) = (ftx.to(), ftz.to(), xix.to(), xiz.to());
+            let (vx, vz, fm, f2) = (vtx.to(), vtz.to(), fmax.to(), f2.to());
+            for l in 0..N {
                 if sliding & (1 << l) == 0 {
                     continue;
                 }
@@ -179,30 +338,26 @@ pub(super) fn contact_loop(
                 };
                 (fx[l], fz[l], xi_x[l], xi_z[l]) = (ft[0], ft[1], xi[0], xi[1]);
             }
-            (ftx, ftz) = (lanes(fx[0], fx[1]), lanes(fz[0], fz[1]));
-            (xix, xiz) = (lanes(xi_x[0], xi_x[1]), lanes(xi_z[0], xi_z[1]));
+            (ftx, ftz, xix, xiz) = (L::of(fx), L::of(fz), L::of(xi_x), L::of(xi_z));
         }
         // moment (n x f)_y = n_z f_x - n_x f_z; torques -(tq a_i), -(tq a_j)
-        let tq = sub(mul(nz, ftx), mul(nx, ftz));
-        let (ti, tj) = (split(neg(mul(tq, ai))), split(neg(mul(tq, aj))));
-        let f = transpose(add(mul(nx, fnm), ftx), add(mul(nz, fnm), ftz));
-        let xi = transpose(xix, xiz);
-        let delta = split(delta);
-        for (l, p) in [a, b].into_iter().enumerate() {
+        let tq = nz.mul(ftx).sub(nx.mul(ftz));
+        let (ti, tj) = (tq.mul(ai).neg().to(), tq.mul(aj).neg().to());
+        let f = L::scatter(nx.mul(fnm).add(ftx), nz.mul(fnm).add(ftz));
+        let xi = L::scatter(xix, xiz);
+        let delta = delta.to();
+        for (l, p) in chunk.iter_mut().enumerate() {
             if touching & (1 << l) == 0 {
                 p.xi = Vect::zeros();
                 continue;
             }
-            let (i, j) = (p.i as usize, p.j as usize);
-            let (f, xi) = if l == 0 { (f.0, xi.0) } else { (f.1, xi.1) };
-            store(&mut p.xi, xi);
+            let (i, j) = ij[l];
+            p.xi = xi[l];
             if delta[l] > max_ov.0 {
                 max_ov = (delta[l], i, j);
             }
-            let fi = add(load(&force[i]), f);
-            store(&mut force[i], fi);
-            let fj = sub(load(&force[j]), f);
-            store(&mut force[j], fj);
+            force[i] += f[l];
+            force[j] -= f[l];
             torque[i][1] += ti[l];
             torque[j][1] += tj[l];
             contacts[i] += 1;
@@ -265,6 +420,7 @@ mod tests {
             rolling: None,
         };
         let dt = 1e-4;
+        // pair counts odd and not multiples of four: both scalar tails
         for (count, spread) in [(40, 1.6), (41, 3.0), (7, 0.9)] {
             let mut u = |a: f64, b: f64| a + (b - a) * rng.random::<f64>();
             let radius: Vec<f64> = (0..count).map(|_| u(0.4, 0.6)).collect();
@@ -301,7 +457,7 @@ mod tests {
             if pairs.len() % 2 == 0 {
                 pairs.pop();
             }
-            let run = |paired: bool, law: &ContactLaw| {
+            let run = |width: usize, law: &ContactLaw| {
                 let mut pairs = pairs.clone();
                 let mut force = vec![Vect::<2>::new(0.0, -1.0); count];
                 let mut torque = vec![Vector3::zeros(); count];
@@ -317,11 +473,14 @@ mod tests {
                     torque: &mut torque,
                     contacts: &mut contacts,
                 };
-                let max = if paired {
+                let max = match width {
                     // SAFETY: SSE2 is part of the x86-64 baseline.
-                    unsafe { super::contact_loop(law, dt, &mut pairs, g, out) }
-                } else {
-                    contact_loop_with::<2, Const<2>, Hooke, false>(law, dt, &mut pairs, g, out)
+                    2 => unsafe { super::contact_loop_sse2(law, dt, &mut pairs, g, out) },
+                    // SAFETY: only where the CPU has AVX (checked below).
+                    4 => unsafe { super::contact_loop_avx(law, dt, &mut pairs, g, out) },
+                    _ => {
+                        contact_loop_with::<2, Const<2>, Hooke, false>(law, dt, &mut pairs, g, out)
+                    }
                 };
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
                 let f: Vec<f64> = force.iter().flat_map(|f| [f[0], f[1]]).collect();
@@ -337,13 +496,16 @@ mod tests {
                     max.2,
                 )
             };
-            let (generic, paired) = (run(false, &law), run(true, &law));
-            assert_eq!(generic, paired, "{count} grains");
+            let generic = run(1, &law);
+            assert_eq!(generic, run(2, &law), "{count} grains, SSE2");
+            if std::arch::is_x86_feature_detected!("avx") {
+                assert_eq!(generic, run(4, &law), "{count} grains, AVX");
+            }
             // the case covers touching and (in the larger boxes) separate
             // pairs, sticking and sliding contacts
             let touching = generic.2.iter().sum::<u32>() as usize / 2;
             let sticky = ContactLaw { mu: 1e12, ..law };
-            let no_slip = run(false, &sticky);
+            let no_slip = run(1, &sticky);
             let slid = (0..pairs.len())
                 .filter(|&k| generic.3[2 * k] != no_slip.3[2 * k])
                 .count();
