@@ -50,7 +50,9 @@
 //!    `x = ln(1 - T)` (steps of at most [`MAX_SECANT_STEP`]) inside the
 //!    bracket `[T_lo, T_hi]` known so far (`Lambda > 1` at `T_lo`, `< 1` or
 //!    unattainable at `T_hi`), falling back to reducing `1 - T` fourfold (no
-//!    upper end yet) or to geometric bisection of `1 - T`. At each trial
+//!    upper end yet) or to geometric bisection of `1 - T`; from the second
+//!    generation on, its first step is a Newton step with the previous
+//!    generation's slope ([`crate::search::slope_of`]). At each trial
 //!    `T` the wind is iterated, `tau_g <- (1 - omega) tau_g + omega tau_g,new`
 //!    (`omega` starts at `steady.wind_relaxation` and is halved, down to
 //!    [`MIN_WIND_RELAXATION`], whenever the momentum residual fails to
@@ -637,12 +639,15 @@ impl Problem<'_> {
         guess: f64,
         shape: &[f64],
         clean_replacement: f64,
+        slope: Option<f64>,
         tol_replacement: f64,
         tol_momentum: f64,
         generation: usize,
         history: &mut Vec<Iteration>,
-    ) -> Result<Solved, SteadyError> {
+    ) -> Result<(Solved, Option<f64>), SteadyError> {
         let mut shape = shape.to_vec();
+        // (T, Lambda - 1) of every converged probe: the next generation's slope hint
+        let mut values: Vec<(f64, f64)> = Vec::new();
         let mut last: Option<Evaluation> = None;
         let mut failure: Option<Failure> = None;
         let tol = Tolerances {
@@ -661,6 +666,7 @@ impl Problem<'_> {
                     }
                     WindSolve::Converged(e, next) => {
                         shape = next;
+                        values.push((t, e.replacement - 1.0));
                         let p = Probe::Value {
                             f: e.replacement - 1.0,
                             momentum: e.momentum_residual,
@@ -675,12 +681,21 @@ impl Problem<'_> {
             probe,
             guess,
             clean_replacement - 1.0,
+            slope,
             tol,
             self.steady.max_iterations,
         )?;
+        let slope = search::slope_of(&values).or(slope);
         let (lo, hi) = match search {
-            Search::Found { .. } => return Ok(Solved::Root(last.expect("a root was evaluated"))),
-            Search::Failed => return Ok(Solved::Failed(failure.expect("the failed wind solve"))),
+            Search::Found { .. } => {
+                return Ok((Solved::Root(last.expect("a root was evaluated")), slope));
+            }
+            Search::Failed => {
+                return Ok((
+                    Solved::Failed(failure.expect("the failed wind solve")),
+                    slope,
+                ));
+            }
             Search::NoRoot { lo, hi } => {
                 let e = last.expect("the lower end was evaluated");
                 let reason = format!(
@@ -689,7 +704,7 @@ impl Problem<'_> {
                      T = {hi:.6} (the largest stress it can carry, or a jump of Lambda across 1)",
                     e.replacement
                 );
-                return Ok(Solved::NoRoot(e, reason));
+                return Ok((Solved::NoRoot(e, reason), slope));
             }
             Search::NotConverged { lo, hi } => (lo, hi),
         };
@@ -708,7 +723,7 @@ impl Problem<'_> {
             e.momentum_residual,
             self.steady.max_iterations
         );
-        Ok(Solved::Failed(Failure { last: e, reason }))
+        Ok((Solved::Failed(Failure { last: e, reason }), slope))
     }
 
     /// The steady state at friction velocity `u_star` \[m/s\].
@@ -735,6 +750,8 @@ impl Problem<'_> {
         let (lo, hi) = INITIAL_STRESS_FRACTION;
         let mut fraction = (1.0 - lambda0.powi(-2)).clamp(lo, hi);
         let mut shape = clean.unit.profiles().grain_stress();
+        // d(Lambda - 1)/d ln(1 - T) near the root, from the previous generation
+        let mut slope: Option<f64> = None;
         let n = self.steady.generations;
         for g in 0..n {
             let final_generation = g + 1 == n;
@@ -750,17 +767,20 @@ impl Problem<'_> {
                     self.steady.generation_tolerance,
                 )
             };
-            let e = match self.solve(
+            let (solved, next_slope) = self.solve(
                 u_star,
                 &population,
                 fraction,
                 &shape,
                 lambda0,
+                slope,
                 tr,
                 tm,
                 g,
                 &mut run.history,
-            )? {
+            )?;
+            slope = next_slope;
+            let e = match solved {
                 Solved::Root(e) => {
                     if g >= SPREAD_BURN_IN {
                         run.generations.push(GenerationState {

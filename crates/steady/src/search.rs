@@ -154,16 +154,27 @@ fn geometric_mid(lo: f64, hi: f64) -> f64 {
 /// Find `T` in `[0, 1)` with `Lambda(T) = 1` (module docs). `probe(T, tol)`
 /// solves the wind at `T` to the momentum tolerance `tol`; `guess` is the
 /// first trial, `f_at_zero = Lambda(0) - 1 > 0` the clean value (the first
-/// point of the secant); at most `max_solves` probes. After
-/// [`Search::Found`] and [`Search::NoRoot`] the last probe was at the `T`
-/// meant.
+/// point of the secant unless `slope` is given); at most `max_solves`
+/// probes. After [`Search::Found`] and [`Search::NoRoot`] the last probe was
+/// at the `T` meant.
+///
+/// `slope`, if finite and positive, is `d(Lambda - 1)/dx` expected near the
+/// guess (`x = ln(1 - T)`; the driver passes the previous generation's,
+/// [`slope_of`]): the first step from the guess is then the Newton step
+/// `x - f / slope` (still limited to [`MAX_SECANT_STEP`] and kept inside the
+/// bracket) instead of the secant through the clean point `(0, f_at_zero)`,
+/// whose chord slope overstates the local one several times when the root
+/// is near `T = 1` (about 1.3 against 0.25-0.33 at u* = 0.5 m/s on the
+/// shipped table), so that the first step fell short.
 pub fn find_stress_fraction<E>(
     mut probe: impl FnMut(f64, f64) -> Result<Probe, E>,
     guess: f64,
     f_at_zero: f64,
+    slope: Option<f64>,
     tol: Tolerances,
     max_solves: usize,
 ) -> Result<Search, E> {
+    let mut slope = slope.filter(|s| s.is_finite() && *s > 0.0);
     // Bracket: Lambda > 1 at `lo`, < 1 (or no wind) at `hi`; T = 0 (clean wind) is the known lower end.
     let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
     // `lo` has Lambda > 1 with the wind converged to `tol.verify`; `hi` is unattainable.
@@ -270,7 +281,10 @@ pub fn find_stress_fraction<E>(
         previous = (t, f);
         // the secant in x, its step limited to MAX_SECANT_STEP (a noisy
         // pair of close trials can point far away)
-        let xs = x(t) - f * (x(t) - x(t0)) / (f - f0);
+        let xs = match slope.take() {
+            Some(s) => x(t) - f / s,
+            None => x(t) - f * (x(t) - x(t0)) / (f - f0),
+        };
         let xs = xs.clamp(x(t) - MAX_SECANT_STEP, x(t) + MAX_SECANT_STEP);
         let secant = 1.0 - xs.exp();
         t = if secant.is_finite() && secant > lo && secant < hi {
@@ -284,6 +298,35 @@ pub fn find_stress_fraction<E>(
         };
     }
     Ok(Search::NotConverged { lo, hi })
+}
+
+/// The least-squares slope `d(Lambda - 1)/dx`, `x = ln(1 - T)`, of a
+/// search's converged probes `(T, Lambda - 1)` (one per trial `T`: the last
+/// value there), the hint for the next generation's search
+/// ([`find_stress_fraction`]); `None` unless at least two trials are apart
+/// and the slope is positive (`Lambda` falling as `T` rises).
+pub fn slope_of(probes: &[(f64, f64)]) -> Option<f64> {
+    let mut last: Vec<(f64, f64)> = Vec::with_capacity(probes.len());
+    for &(t, f) in probes {
+        match last.iter_mut().find(|(tl, _)| *tl == t) {
+            Some(p) => p.1 = f,
+            None => last.push((t, f)),
+        }
+    }
+    let n = last.len() as f64;
+    if last.len() < 2 {
+        return None;
+    }
+    let xm = last.iter().map(|(t, _)| (1.0 - t).ln()).sum::<f64>() / n;
+    let fm = last.iter().map(|(_, f)| f).sum::<f64>() / n;
+    let (mut sxf, mut sxx) = (0.0, 0.0);
+    for &(t, f) in &last {
+        let dx = (1.0 - t).ln() - xm;
+        sxf += dx * (f - fm);
+        sxx += dx * dx;
+    }
+    let s = sxf / sxx;
+    (sxx > 0.0 && s.is_finite() && s > 0.0).then_some(s)
 }
 
 #[cfg(test)]
@@ -322,13 +365,55 @@ mod tests {
         // Lambda = Lambda_0 sqrt(1 - T) (the driver's first-guess model), Lambda_0 = 4.
         let f = |x: f64| 4.0 * (0.5 * x).exp() - 1.0;
         let mut trials = Vec::new();
-        let s = find_stress_fraction(exact(f, &mut trials), 0.5, 3.0, TOL, 60).unwrap();
+        let s = find_stress_fraction(exact(f, &mut trials), 0.5, 3.0, None, TOL, 60).unwrap();
         let Search::Found { t } = s else {
             panic!("{s:?}")
         };
         assert!((t - 15.0 / 16.0).abs() < 1e-3, "T = {t}");
         assert!(f(x(t)).abs() < TOL.replacement);
         assert!(trials.len() < 20, "{} trials", trials.len());
+    }
+
+    /// With the local slope given, the first step from the guess is a Newton
+    /// step: on a linear `Lambda(x)` it lands on the root, where the secant
+    /// through the clean point (whose chord is four times steeper) falls short.
+    #[test]
+    fn a_slope_hint_makes_the_first_step_a_newton_step() {
+        // Lambda - 1 = 0.3 (x + 4) near the root x = -4 (T = 0.98168), and
+        // Lambda_0 - 1 = 5.6 at T = 0 (a chord slope of 1.4, as at u* = 0.5)
+        let f = |x: f64| 0.3 * (x + 4.0);
+        let guess = 1.0 - (-4.3_f64).exp();
+        let mut hinted = Vec::new();
+        let s =
+            find_stress_fraction(exact(f, &mut hinted), guess, 5.6, Some(0.3), TOL, 60).unwrap();
+        let Search::Found { t } = s else {
+            panic!("{s:?}")
+        };
+        assert!((x(t) + 4.0).abs() < 1e-12, "x = {}", x(t));
+        // the second trial is the root (the third converges the wind there)
+        assert!((x(hinted[1]) + 4.0).abs() < 1e-12, "trials {hinted:?}");
+        let mut chord = Vec::new();
+        find_stress_fraction(exact(f, &mut chord), guess, 5.6, None, TOL, 60).unwrap();
+        assert!(chord.len() > hinted.len(), "trials {chord:?}");
+        // a hint that is not a falling Lambda is ignored
+        for bad in [0.0, -0.3, f64::NAN] {
+            let mut trials = Vec::new();
+            find_stress_fraction(exact(f, &mut trials), guess, 5.6, Some(bad), TOL, 60).unwrap();
+            assert_eq!(trials, chord, "hint {bad}");
+        }
+    }
+
+    #[test]
+    fn the_slope_of_probes_is_the_least_squares_line_of_their_last_values() {
+        // on the line f = 0.25 x + 1 at three trials, the first trial's
+        // earlier (loose-wind) value superseded by its last one
+        let at = |x: f64| (1.0 - x.exp(), 0.25 * x + 1.0);
+        let probes = [(at(-4.0).0, 0.7), at(-4.0), at(-3.5), at(-4.4)];
+        let s = slope_of(&probes).unwrap();
+        assert!((s - 0.25).abs() < 1e-12, "slope {s}");
+        assert_eq!(slope_of(&probes[..2]), None, "one trial");
+        let rising = [(at(-4.0).0, 0.1), (at(-3.5).0, 0.0)];
+        assert_eq!(slope_of(&rising), None, "Lambda rising with T");
     }
 
     /// `Lambda(T) = 1` at `x = ln(1 - T) = -1, -2.5, -4`: the layer grows from
@@ -339,7 +424,8 @@ mod tests {
         let f = |x: f64| 0.1 * (x + 1.0) * (x + 2.5) * (x + 4.0);
         for guess in [0.05, 0.3, 0.5] {
             let mut trials = Vec::new();
-            let s = find_stress_fraction(exact(f, &mut trials), guess, f(0.0), TOL, 60).unwrap();
+            let s =
+                find_stress_fraction(exact(f, &mut trials), guess, f(0.0), None, TOL, 60).unwrap();
             let Search::Found { t } = s else {
                 panic!("guess {guess}: {s:?}")
             };
@@ -376,7 +462,7 @@ mod tests {
                 momentum: 0.9 * tol,
             })
         };
-        let s = find_stress_fraction(probe, 0.97, 5.0, TOL, 60).unwrap();
+        let s = find_stress_fraction(probe, 0.97, 5.0, None, TOL, 60).unwrap();
         let Search::Found { t } = s else {
             panic!("{s:?} after {} trials", trials.len())
         };
@@ -404,7 +490,7 @@ mod tests {
                 momentum: 0.5 * tol,
             })
         };
-        let s = find_stress_fraction(probe, 0.9, 5.0, TOL, 60).unwrap();
+        let s = find_stress_fraction(probe, 0.9, 5.0, None, TOL, 60).unwrap();
         let Search::NoRoot { lo, hi } = s else {
             panic!("{s:?}")
         };
