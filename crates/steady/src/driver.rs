@@ -665,7 +665,10 @@ impl Problem<'_> {
                         Probe::Failed
                     }
                     WindSolve::Converged(e, next) => {
-                        shape = next;
+                        if t > 0.0 {
+                            // (the clean wind carries no grain stress: no shape)
+                            shape = next;
+                        }
                         values.push((t, e.replacement - 1.0));
                         let p = Probe::Value {
                             f: e.replacement - 1.0,
@@ -703,6 +706,16 @@ impl Problem<'_> {
                      Lambda = {:.4} > 1 with the converged wind at T = {lo:.6}, and no wind or Lambda < 1 at \
                      T = {hi:.6} (the largest stress it can carry, or a jump of Lambda across 1)",
                     e.replacement
+                );
+                return Ok((Solved::NoRoot(e, reason), slope));
+            }
+            Search::Subcritical { hi } => {
+                let e = last.expect("T = 0 was evaluated");
+                let reason = format!(
+                    "generation {generation}: the population replaces itself only {:.4} +- {:.4} times per impact \
+                     even in the clean wind (T = 0), and less than once at every T up to {hi:.6}: u* = {u_star} m/s \
+                     is within the Monte Carlo noise of the impact threshold",
+                    e.replacement, e.replacement_error
                 );
                 return Ok((Solved::NoRoot(e, reason), slope));
             }
@@ -844,8 +857,11 @@ impl Problem<'_> {
                 return Ok(self.report(u_star, outcome, &e, residual, run));
             }
             population = next;
-            fraction = e.fraction;
-            shape = e.wind_stress;
+            if e.fraction > 0.0 {
+                // (a subcritical generation's state is the clean wind: keep the last guess)
+                fraction = e.fraction;
+                shape = e.wind_stress;
+            }
         }
         unreachable!("generations >= 2 is validated")
     }

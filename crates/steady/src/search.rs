@@ -64,6 +64,20 @@
 //! unattainable and no bracket collapses): its results are unchanged, bit for
 //! bit.
 //!
+//! **A population below the threshold.** The lower end `T = 0` starts with
+//! the clean stage's `Lambda_0 > 1`, which is another population's from the
+//! second generation on. Just above the impact threshold a generation's
+//! population can replace itself less than once per impact even in the clean
+//! wind (the 3D wide table at u* = 0.15 m/s, its `u*_it` 0.148 m/s:
+//! `Lambda = 0.976` at `T -> 0` in generation 1, se 0.026); the search then
+//! bisected `1 - T` onto 1 until it ran out of wind solves. Once every trial
+//! has `Lambda < 1` down to `T_hi` within [`EDGE_RESOLUTION`] of 0, `T = 0` is
+//! probed for this population: `Lambda(0) < 1` ends the search as
+//! [`Search::Subcritical`] (the driver goes on from that state in an
+//! intermediate generation, as after [`Search::NoRoot`], and reports the
+//! point NotConverged, saying why, in the final one); `Lambda(0) = 1` within
+//! tolerance is the root `T = 0`; otherwise the search goes on.
+//!
 //! **Which root.** A growing saltation layer starts from the clean state
 //! (`T = 0`, `Lambda > 1`) and its grain-borne stress rises while each
 //! impact more than replaces itself, until `Lambda` first falls to 1: the
@@ -144,6 +158,11 @@ pub enum Search {
     /// `Lambda > 1` with the converged wind at `lo` (the last probe) while the
     /// bracket collapsed onto `hi`: no root (module docs).
     NoRoot { lo: f64, hi: f64 },
+    /// `Lambda < 1` at every trial down to `hi` (below [`EDGE_RESOLUTION`]
+    /// in `x`, under 1 % of the stress carried by grains) and, verified, in
+    /// the clean wind `T = 0` (the last probe): this population does not
+    /// replace itself at any bed stress (module docs).
+    Subcritical { hi: f64 },
 }
 
 /// `T` with `1 - T` the geometric mean of `1 - lo` and `1 - hi`.
@@ -187,6 +206,8 @@ pub fn find_stress_fraction<E>(
     let verify_tol = tol.verify.min(tol.momentum);
     let mut tol_wind = loose;
     let mut verify = false;
+    // whether `Lambda(0)` of this population has been probed (module docs)
+    let mut zero_verified = false;
     let x = |t: f64| (1.0 - t).ln();
     for _ in 0..max_solves {
         if verify {
@@ -271,6 +292,19 @@ pub fn find_stress_fraction<E>(
         } else if t < hi {
             hi = t;
             hi_unattainable = false;
+        }
+        if lower.is_empty() && !zero_verified && hi < 1.0 && -x(hi) < EDGE_RESOLUTION {
+            // Lambda < 1 down to T_hi < 1 %, and the lower end T = 0 holds
+            // the clean value of another population: verify it for this one.
+            zero_verified = true;
+            if let Probe::Value { f, .. } = probe(0.0, verify_tol)? {
+                if f.abs() < tol.replacement {
+                    return Ok(Search::Found { t: 0.0 });
+                }
+                if f < 0.0 {
+                    return Ok(Search::Subcritical { hi });
+                }
+            }
         }
         if !lower.is_empty() && hi < 1.0 && x(lo) - x(hi) < COLLAPSED_BRACKET {
             // |Lambda - 1| above tolerance across a collapsed bracket: verify `lo`.
@@ -414,6 +448,44 @@ mod tests {
         assert_eq!(slope_of(&probes[..2]), None, "one trial");
         let rising = [(at(-4.0).0, 0.1), (at(-3.5).0, 0.0)];
         assert_eq!(slope_of(&rising), None, "Lambda rising with T");
+    }
+
+    /// A population below the threshold: `Lambda < 1` at every `T`, `T = 0`
+    /// included, while the clean value passed is another population's
+    /// (`Lambda_0 = 1.04`; the 3D wide table at u* = 0.15 m/s, generation 1).
+    /// The search ends `Subcritical` after a few trials, the last at `T = 0`,
+    /// instead of bisecting onto `T = 0` until it runs out of wind solves.
+    #[test]
+    fn a_population_below_the_threshold_is_subcritical() {
+        let f = |x: f64| -0.024 + 0.4 * x;
+        let mut trials = Vec::new();
+        let s =
+            find_stress_fraction(exact(f, &mut trials), 0.08, 0.04, Some(0.3), TOL, 60).unwrap();
+        assert!(
+            matches!(s, Search::Subcritical { hi } if -x(hi) < EDGE_RESOLUTION),
+            "{s:?}"
+        );
+        assert_eq!(trials.last(), Some(&0.0), "trials {trials:?}");
+        assert!(trials.len() <= 8, "trials {trials:?}");
+    }
+
+    /// ... but a root within 1 % of `T = 0` above a verified `Lambda(0) > 1`
+    /// is still found.
+    #[test]
+    fn a_root_near_zero_stress_is_found() {
+        let x_root = -0.002;
+        // a kink: Lambda barely above 1 from T = 0 to the root, steeper beyond
+        let f = |x: f64| 0.4 * (x - x_root) * if x < x_root { 4.0 } else { 1.0 };
+        for f_at_zero in [0.04, 1.0, 5.0] {
+            let mut trials = Vec::new();
+            let s = find_stress_fraction(exact(f, &mut trials), 0.08, f_at_zero, None, TOL, 60)
+                .unwrap();
+            let Search::Found { t } = s else {
+                panic!("{s:?} after {trials:?}")
+            };
+            assert!(f(x(t)).abs() < TOL.replacement, "T = {t}");
+            assert!(trials.len() < 20, "{trials:?}");
+        }
     }
 
     /// `Lambda(T) = 1` at `x = ln(1 - T) = -1, -2.5, -4`: the layer grows from

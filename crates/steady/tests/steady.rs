@@ -3,7 +3,7 @@
 
 use aeolian_core::Physics;
 use splash::{EjectionLaw, ReboundLaw, SplashFunction, SyntheticSplash};
-use steady::{Outcome, Problem, SplashSource, SteadyConfig, SteadyState, impact_threshold};
+use steady::{Outcome, Problem, SplashSource, Stage, SteadyConfig, SteadyState, impact_threshold};
 use trajectory::{
     LiftoffSample, LogLaw, ModifiedWind, TrajectoryConfig, WindProfile, fly_ensemble,
 };
@@ -657,5 +657,68 @@ fn wide_table_finds_the_saltation_branch_at_high_u_star() {
         (0.03..0.08).contains(&q[1]) && q[1] > q[0],
         "Q(0.6) = {}",
         q[1]
+    );
+}
+
+/// Just above the impact threshold a generation's population can replace
+/// itself less than once per impact even in the clean wind: on the 3D wide
+/// table (`u*_it` = 0.148 m/s) at u* = 0.15 m/s, generation 1 has `Lambda =
+/// 0.976 +- 0.026` at `T -> 0`. Its search used to bisect onto `T = 0` until
+/// it ran out of wind solves (NotConverged, "T bracketed in [0, 0]", 67
+/// ensembles); now `T = 0` is probed and the generation is subcritical, the
+/// next generations go on from it, and the point converges to a small flux.
+#[test]
+fn a_subcritical_generation_just_above_the_threshold_does_not_stall_the_point() {
+    let (physics, tcfg) = (Physics::default(), TrajectoryConfig::default());
+    let cfg = SteadyConfig {
+        table: "data/splash_table_3d_wide.h5".into(),
+        ..SteadyConfig::default()
+    };
+    let table = steady::read_table(&cfg).unwrap();
+    let p = Problem {
+        physics: &physics,
+        trajectory: &tcfg,
+        steady: &cfg,
+        splash: &table,
+        seed: 1,
+    };
+    let s = p.steady_state(0.15).unwrap();
+    let coupled = |g: usize| {
+        s.history
+            .iter()
+            .filter(|i| i.stage == Stage::Coupled(g))
+            .count()
+    };
+    println!(
+        "{:?}: Q = {:.3e} kg/m/s, {} ensembles, generation 1: {} wind solves",
+        s.outcome,
+        s.transport_rate,
+        s.history.len(),
+        coupled(1)
+    );
+    // generation 1 ends at T = 0 within a few solves, not after 60
+    assert!(
+        coupled(1) < 10,
+        "{} wind solves in generation 1",
+        coupled(1)
+    );
+    let last_of_1 = s
+        .history
+        .iter()
+        .filter(|i| i.stage == Stage::Coupled(1))
+        .last()
+        .unwrap();
+    assert_eq!(last_of_1.bed_stress_fraction, 0.0);
+    assert!(
+        last_of_1.replacement < 1.0,
+        "Lambda(0) = {}",
+        last_of_1.replacement
+    );
+    assert_eq!(s.outcome, Outcome::Converged);
+    // a small flux: positive, far below the 3D wide table's Q(0.3) ~ 5e-3 kg/m/s
+    assert!(
+        s.transport_rate > 0.0 && s.transport_rate < 1e-3,
+        "Q = {}",
+        s.transport_rate
     );
 }
