@@ -705,8 +705,7 @@ fn a_subcritical_generation_just_above_the_threshold_does_not_stall_the_point() 
     let last_of_1 = s
         .history
         .iter()
-        .filter(|i| i.stage == Stage::Coupled(1))
-        .next_back()
+        .rfind(|i| i.stage == Stage::Coupled(1))
         .unwrap();
     assert_eq!(last_of_1.bed_stress_fraction, 0.0);
     assert!(
