@@ -29,7 +29,11 @@ use crate::contact::{
 use crate::space::Vect;
 
 #[cfg(target_arch = "x86_64")]
+mod lanes;
+#[cfg(target_arch = "x86_64")]
 mod pairs2d;
+#[cfg(target_arch = "x86_64")]
+mod pairs3d;
 
 mod sealed {
     pub trait Sealed {}
@@ -60,7 +64,7 @@ pub trait Dim<const D: usize>: sealed::Sealed {
     fn kick(w: &mut Vector3<f64>, t: &Vector3<f64>, c: f64);
     /// The contact loop of the default sub-models (Hooke, no rolling
     /// resistance): [`contact_loop_with`], or a bit-identical faster form of
-    /// it where this dimension has one (2D on x86-64: [`pairs2d`]).
+    /// it where this dimension has one (on x86-64: [`pairs2d`], [`pairs3d`]).
     #[inline]
     fn hooke_loop(
         law: &ContactLaw,
@@ -133,6 +137,16 @@ impl Dim<3> for Const<3> {
     #[inline(always)]
     fn kick(w: &mut Vector3<f64>, t: &Vector3<f64>, c: f64) {
         *w += t * c;
+    }
+    #[cfg(target_arch = "x86_64")]
+    fn hooke_loop(
+        law: &ContactLaw,
+        dt: f64,
+        pairs: &mut [Pair<3>],
+        g: KernelIn<'_, 3>,
+        out: KernelOut<'_, 3>,
+    ) -> (f64, usize, usize) {
+        pairs3d::contact_loop(law, dt, pairs, g, out)
     }
 }
 

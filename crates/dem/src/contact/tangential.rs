@@ -43,16 +43,34 @@ pub fn tangential_force<const K: usize>(
     let fmax = mu * fn_mag;
     let f2 = ft.norm_squared();
     if f2 > fmax * fmax {
-        if f2 > 0.0 {
-            ft *= fmax / f2.sqrt();
-        }
-        *xi = if kt > 0.0 {
-            -(ft + vt * gamma_t) / kt
-        } else {
-            SVector::zeros()
-        };
+        coulomb_limit(&mut ft, xi, vt, f2, fmax, kt, gamma_t);
     }
     ft
+}
+
+/// Step 4 of [`tangential_force`], for a trial force `ft` with `|ft|^2 = f2`
+/// above `fmax^2`: `ft` scaled to `fmax`, and the spring reset to
+/// `xi = -(F_t + gamma_t v_t) / k_t` (zero without a spring). The SIMD
+/// contact loops call it for their sliding lanes, so that those get the
+/// scalar bits.
+#[inline(always)]
+pub fn coulomb_limit<const K: usize>(
+    ft: &mut SVector<f64, K>,
+    xi: &mut SVector<f64, K>,
+    vt: &SVector<f64, K>,
+    f2: f64,
+    fmax: f64,
+    kt: f64,
+    gamma_t: f64,
+) {
+    if f2 > 0.0 {
+        *ft *= fmax / f2.sqrt();
+    }
+    *xi = if kt > 0.0 {
+        -(*ft + vt * gamma_t) / kt
+    } else {
+        SVector::zeros()
+    };
 }
 
 #[cfg(test)]

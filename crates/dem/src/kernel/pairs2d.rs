@@ -17,195 +17,13 @@
 //! the spring), and one chain for several pairs keeps more of them in
 //! flight (docs/performance.md).
 
-use core::arch::x86_64::*;
-
 use nalgebra::Const;
 
+use super::lanes::{Avx, Lanes, Sse2};
 use super::{Hooke, KernelIn, KernelOut, Pair, PairState, pair_force_with};
 use crate::contact::ContactLaw;
+use crate::contact::tangential::coulomb_limit;
 use crate::space::Vect;
-
-/// `N` lanes of f64 in one register: the operations the loop needs. Every
-/// method is `unsafe` to call outside the loop instance compiled for its
-/// instruction set ([`contact_loop_sse2`], [`contact_loop_avx`]), into which
-/// it is inlined.
-trait Lanes<const N: usize>: Copy {
-    fn splat(x: f64) -> Self;
-    fn of(x: [f64; N]) -> Self;
-    fn to(self) -> [f64; N];
-    fn add(self, b: Self) -> Self;
-    fn sub(self, b: Self) -> Self;
-    fn mul(self, b: Self) -> Self;
-    fn div(self, b: Self) -> Self;
-    fn sqrt(self) -> Self;
-    /// `max(self, 0)` as `maxpd`: `self` if it is above 0, else 0.
-    fn max0(self) -> Self;
-    /// `-self`: the sign bit flipped, as the scalar `-x` (not `0 - x`).
-    fn neg(self) -> Self;
-    /// Bit `l` set where lane `l` of `self` is below `b`.
-    fn lt(self, b: Self) -> u32;
-    /// Bit `l` set where lane `l` of `self` is above `b`.
-    fn gt(self, b: Self) -> u32;
-    /// The x and z lanes of `N` 2-vectors.
-    fn gather(v: [&Vect<2>; N]) -> (Self, Self);
-    /// The `N` 2-vectors of x and z lanes.
-    fn scatter(x: Self, z: Self) -> [Vect<2>; N];
-}
-
-#[derive(Clone, Copy)]
-struct Sse2(__m128d);
-
-// SAFETY (every `unsafe` block of this impl): SSE2 is part of the x86-64
-// baseline; the loads and stores touch the 16 bytes of a `Vect<2>` or an
-// `[f64; 2]`.
-impl Lanes<2> for Sse2 {
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        Sse2(unsafe { _mm_set1_pd(x) })
-    }
-    #[inline(always)]
-    fn of(x: [f64; 2]) -> Self {
-        Sse2(unsafe { _mm_set_pd(x[1], x[0]) })
-    }
-    #[inline(always)]
-    fn to(self) -> [f64; 2] {
-        let mut out = [0.0; 2];
-        unsafe { _mm_storeu_pd(out.as_mut_ptr(), self.0) };
-        out
-    }
-    #[inline(always)]
-    fn add(self, b: Self) -> Self {
-        Sse2(unsafe { _mm_add_pd(self.0, b.0) })
-    }
-    #[inline(always)]
-    fn sub(self, b: Self) -> Self {
-        Sse2(unsafe { _mm_sub_pd(self.0, b.0) })
-    }
-    #[inline(always)]
-    fn mul(self, b: Self) -> Self {
-        Sse2(unsafe { _mm_mul_pd(self.0, b.0) })
-    }
-    #[inline(always)]
-    fn div(self, b: Self) -> Self {
-        Sse2(unsafe { _mm_div_pd(self.0, b.0) })
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        Sse2(unsafe { _mm_sqrt_pd(self.0) })
-    }
-    #[inline(always)]
-    fn max0(self) -> Self {
-        Sse2(unsafe { _mm_max_pd(self.0, _mm_setzero_pd()) })
-    }
-    #[inline(always)]
-    fn neg(self) -> Self {
-        Sse2(unsafe { _mm_xor_pd(self.0, _mm_set1_pd(-0.0)) })
-    }
-    #[inline(always)]
-    fn lt(self, b: Self) -> u32 {
-        unsafe { _mm_movemask_pd(_mm_cmplt_pd(self.0, b.0)) as u32 }
-    }
-    #[inline(always)]
-    fn gt(self, b: Self) -> u32 {
-        unsafe { _mm_movemask_pd(_mm_cmpgt_pd(self.0, b.0)) as u32 }
-    }
-    #[inline(always)]
-    fn gather(v: [&Vect<2>; 2]) -> (Self, Self) {
-        unsafe {
-            let (a, b) = (_mm_loadu_pd(v[0].as_ptr()), _mm_loadu_pd(v[1].as_ptr()));
-            (Sse2(_mm_unpacklo_pd(a, b)), Sse2(_mm_unpackhi_pd(a, b)))
-        }
-    }
-    #[inline(always)]
-    fn scatter(x: Self, z: Self) -> [Vect<2>; 2] {
-        let (a, b) = unsafe { (_mm_unpacklo_pd(x.0, z.0), _mm_unpackhi_pd(x.0, z.0)) };
-        [Sse2(a).to().into(), Sse2(b).to().into()]
-    }
-}
-
-#[derive(Clone, Copy)]
-struct Avx(__m256d);
-
-// SAFETY (every `unsafe` block of this impl): only reached through
-// [`contact_loop_avx`], which runs only where the CPU has AVX (detected at
-// run time); the loads and stores touch the bytes of `Vect<2>`s and
-// `[f64; 4]`s.
-impl Lanes<4> for Avx {
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        Avx(unsafe { _mm256_set1_pd(x) })
-    }
-    #[inline(always)]
-    fn of(x: [f64; 4]) -> Self {
-        Avx(unsafe { _mm256_set_pd(x[3], x[2], x[1], x[0]) })
-    }
-    #[inline(always)]
-    fn to(self) -> [f64; 4] {
-        let mut out = [0.0; 4];
-        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
-        out
-    }
-    #[inline(always)]
-    fn add(self, b: Self) -> Self {
-        Avx(unsafe { _mm256_add_pd(self.0, b.0) })
-    }
-    #[inline(always)]
-    fn sub(self, b: Self) -> Self {
-        Avx(unsafe { _mm256_sub_pd(self.0, b.0) })
-    }
-    #[inline(always)]
-    fn mul(self, b: Self) -> Self {
-        Avx(unsafe { _mm256_mul_pd(self.0, b.0) })
-    }
-    #[inline(always)]
-    fn div(self, b: Self) -> Self {
-        Avx(unsafe { _mm256_div_pd(self.0, b.0) })
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        Avx(unsafe { _mm256_sqrt_pd(self.0) })
-    }
-    #[inline(always)]
-    fn max0(self) -> Self {
-        Avx(unsafe { _mm256_max_pd(self.0, _mm256_setzero_pd()) })
-    }
-    #[inline(always)]
-    fn neg(self) -> Self {
-        Avx(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
-    }
-    #[inline(always)]
-    fn lt(self, b: Self) -> u32 {
-        unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(self.0, b.0)) as u32 }
-    }
-    #[inline(always)]
-    fn gt(self, b: Self) -> u32 {
-        unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(self.0, b.0)) as u32 }
-    }
-    #[inline(always)]
-    fn gather(v: [&Vect<2>; 4]) -> (Self, Self) {
-        unsafe {
-            // [x0 z0 | x2 z2] and [x1 z1 | x3 z3], then unpack within halves
-            let lo = _mm256_loadu2_m128d(v[2].as_ptr(), v[0].as_ptr());
-            let hi = _mm256_loadu2_m128d(v[3].as_ptr(), v[1].as_ptr());
-            (
-                Avx(_mm256_unpacklo_pd(lo, hi)),
-                Avx(_mm256_unpackhi_pd(lo, hi)),
-            )
-        }
-    }
-    #[inline(always)]
-    fn scatter(x: Self, z: Self) -> [Vect<2>; 4] {
-        // [x0 z0 | x2 z2] and [x1 z1 | x3 z3]
-        let (a, b) = unsafe { (_mm256_unpacklo_pd(x.0, z.0), _mm256_unpackhi_pd(x.0, z.0)) };
-        let (a, b) = (Avx(a).to(), Avx(b).to());
-        [
-            Vect::<2>::new(a[0], a[1]),
-            Vect::<2>::new(b[0], b[1]),
-            Vect::<2>::new(a[2], a[3]),
-            Vect::<2>::new(b[2], b[3]),
-        ]
-    }
-}
 
 /// [`super::contact_loop_with`]`::<2, Const<2>, Hooke, false>`, as fast as
 /// the CPU allows (the same bits on every x86-64 CPU).
@@ -327,15 +145,9 @@ fn lanes_loop<const N: usize, L: Lanes<N>>(
                     continue;
                 }
                 let mut ft = Vect::<2>::new(fx[l], fz[l]);
+                let mut xi = Vect::<2>::new(xi_x[l], xi_z[l]);
                 let vt = Vect::<2>::new(vx[l], vz[l]);
-                if f2[l] > 0.0 {
-                    ft *= fm[l] / f2[l].sqrt();
-                }
-                let xi = if law.kt > 0.0 {
-                    -(ft + vt * law.gamma_t) / law.kt
-                } else {
-                    Vect::zeros()
-                };
+                coulomb_limit(&mut ft, &mut xi, &vt, f2[l], fm[l], law.kt, law.gamma_t);
                 (fx[l], fz[l], xi_x[l], xi_z[l]) = (ft[0], ft[1], xi[0], xi[1]);
             }
             (ftx, ftz, xix, xiz) = (L::of(fx), L::of(fz), L::of(xi_x), L::of(xi_z));
