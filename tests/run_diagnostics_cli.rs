@@ -24,7 +24,10 @@ fn run_reports_the_diagnostics_on_the_literature_splash() {
         "--set",
         "steady.samples=300",
         "--set",
-        "steady.u_stars=[0.1, 0.3, 0.4, 0.5]",
+        // four points with transport: with three, the two-parameter
+        // Duran-Kok fit of 300-sample Q values is degenerate (C and u*t
+        // correlated to -0.9997; u*t = 0.06 +- 0.16 on one realisation)
+        "steady.u_stars=[0.1, 0.2, 0.3, 0.4, 0.5]",
     ]);
     assert!(
         out.status.success(),
@@ -61,7 +64,7 @@ fn run_reports_the_diagnostics_on_the_literature_splash() {
     let (q, qe) = (arr("Q"), arr("Q_error"));
     assert_eq!(q[0], Some(0.0), "no transport at 0.1 m/s");
     assert_eq!(qe[0], None, "no error without transport");
-    for i in 1..4 {
+    for i in 1..5 {
         let (q, e) = (q[i].unwrap(), qe[i].unwrap());
         assert!(q > 0.0 && e > 0.0 && e < 0.5 * q, "Q {q} +- {e}");
         let f = arr("reptation_fraction")[i].unwrap();
@@ -96,7 +99,7 @@ fn run_reports_the_diagnostics_on_the_literature_splash() {
     ] {
         assert_eq!(
             g.dataset(name).unwrap().read_raw::<f64>().unwrap().len(),
-            4,
+            5,
             "{name}"
         );
     }
