@@ -561,30 +561,40 @@ impl<const D: usize> Sim<D> {
             let had_contact = &mut g.had_contact[..n];
             let ref_pos = &self.nbr.ref_pos[..n];
             for i in 0..n {
-                if fixed[i] || !active[i] {
-                    continue;
-                }
+                // the new state is computed for every grain and kept for the
+                // mobile ones (selects instead of branches)
+                let mobile = !fixed[i] && active[i];
+                let (c, cr) = (inv_t[i] * h, inv_r[i] * h);
+                let mut v = vel[i];
+                let mut w = omega[i];
                 if close {
-                    vel[i] += force[i] * (inv_t[i] * h);
-                    K::kick(&mut omega[i], &torque[i], inv_r[i] * h);
-                    if contacts[i] > 0 {
-                        last_contact_vel[i] = vel[i];
+                    v += force[i] * c;
+                    K::kick(&mut w, &torque[i], cr);
+                    let touched = mobile && contacts[i] > 0;
+                    if touched {
+                        last_contact_vel[i] = v;
                         last_contact_z[i] = pos[i][D - 1];
-                        had_contact[i] = true;
+                    }
+                    had_contact[i] |= touched;
+                }
+                if open {
+                    v += force[i] * c;
+                    K::kick(&mut w, &torque[i], cr);
+                    let x = pos[i] + v * dt;
+                    let moved = (x - ref_pos[i]).norm_squared();
+                    // an infinite displacement also exceeds the skin: the error
+                    // below comes first, so no neighbour-list build sizes its
+                    // cell grid from an infinite height
+                    bad |= mobile && !moved.is_finite();
+                    rebuild |= mobile && moved > half_skin2;
+                    if mobile {
+                        pos[i] = x;
                     }
                 }
-                if !open {
-                    continue;
+                if mobile {
+                    vel[i] = v;
+                    omega[i] = w;
                 }
-                vel[i] += force[i] * (inv_t[i] * h);
-                K::kick(&mut omega[i], &torque[i], inv_r[i] * h);
-                pos[i] += vel[i] * dt;
-                let moved = (pos[i] - ref_pos[i]).norm_squared();
-                // an infinite displacement also exceeds the skin: the error
-                // below comes first, so no neighbour-list build sizes its
-                // cell grid from an infinite height
-                bad |= !moved.is_finite();
-                rebuild |= moved > half_skin2;
             }
         }
         if bad {

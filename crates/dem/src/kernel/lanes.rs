@@ -194,4 +194,3 @@ impl Lanes<4> for Avx {
         ]
     }
 }
-

@@ -72,7 +72,11 @@ struct V3<L>([L; 3]);
 impl<L: Copy> V3<L> {
     #[inline(always)]
     fn map2(self, b: Self, f: impl Fn(L, L) -> L) -> Self {
-        V3([f(self.0[0], b.0[0]), f(self.0[1], b.0[1]), f(self.0[2], b.0[2])])
+        V3([
+            f(self.0[0], b.0[0]),
+            f(self.0[1], b.0[1]),
+            f(self.0[2], b.0[2]),
+        ])
     }
 }
 
@@ -305,9 +309,8 @@ mod tests {
         };
         let dt = 1e-4;
         for (count, spread) in [(30, 1.3), (31, 2.2), (6, 0.8)] {
-            let mut vec3 = |a: f64, b: f64| {
-                Vector3::from_fn(|_, _| a + (b - a) * rng.random::<f64>())
-            };
+            let mut vec3 =
+                |a: f64, b: f64| Vector3::from_fn(|_, _| a + (b - a) * rng.random::<f64>());
             let radius: Vec<f64> = (0..count).map(|_| vec3(0.4, 0.6)[0]).collect();
             let pos: Vec<Vect<3>> = (0..count).map(|_| vec3(0.0, spread)).collect();
             let vel: Vec<Vect<3>> = (0..count).map(|_| vec3(-1.0, 1.0)).collect();
