@@ -112,7 +112,7 @@ impl Dim<2> for Const<2> {
         g: KernelIn<'_, 2>,
         out: KernelOut<'_, 2>,
     ) -> (f64, usize, usize) {
-        pairs2d::contact_loop(law, dt, pairs, g, out)
+        lanes::contact_loop::<2, pairs2d::Paired2d>(law, dt, pairs, g, out)
     }
 }
 
@@ -146,7 +146,7 @@ impl Dim<3> for Const<3> {
         g: KernelIn<'_, 3>,
         out: KernelOut<'_, 3>,
     ) -> (f64, usize, usize) {
-        pairs3d::contact_loop(law, dt, pairs, g, out)
+        lanes::contact_loop::<3, pairs3d::Paired3d>(law, dt, pairs, g, out)
     }
 }
 

@@ -10,13 +10,69 @@
 
 use core::arch::x86_64::*;
 
+use super::{KernelIn, KernelOut, Pair};
+use crate::contact::ContactLaw;
 use crate::space::Vect;
+
+/// A contact loop of dimension `D` written once for any lane width: `run`
+/// takes the pairs `N` at a time in the lanes of `L` ([`super::pairs2d`],
+/// [`super::pairs3d`]). [`contact_loop`] picks the width for the CPU.
+pub(super) trait LaneLoop<const D: usize> {
+    fn run<const N: usize, L: Lanes<N>>(
+        law: &ContactLaw,
+        dt: f64,
+        pairs: &mut [Pair<D>],
+        g: KernelIn<'_, D>,
+        out: KernelOut<'_, D>,
+    ) -> (f64, usize, usize);
+}
+
+/// `K`'s loop as fast as the CPU allows: four lanes with AVX (detected at
+/// run time), else two with SSE2; the same bits either way.
+pub(super) fn contact_loop<const D: usize, K: LaneLoop<D>>(
+    law: &ContactLaw,
+    dt: f64,
+    pairs: &mut [Pair<D>],
+    g: KernelIn<'_, D>,
+    out: KernelOut<'_, D>,
+) -> (f64, usize, usize) {
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX.
+        unsafe { contact_loop_avx::<D, K>(law, dt, pairs, g, out) }
+    } else {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { contact_loop_sse2::<D, K>(law, dt, pairs, g, out) }
+    }
+}
+
+/// `K`'s loop two pairs at a time.
+#[target_feature(enable = "sse2")]
+pub(super) fn contact_loop_sse2<const D: usize, K: LaneLoop<D>>(
+    law: &ContactLaw,
+    dt: f64,
+    pairs: &mut [Pair<D>],
+    g: KernelIn<'_, D>,
+    out: KernelOut<'_, D>,
+) -> (f64, usize, usize) {
+    K::run::<2, Sse2>(law, dt, pairs, g, out)
+}
+
+/// `K`'s loop four pairs at a time.
+#[target_feature(enable = "avx")]
+pub(super) fn contact_loop_avx<const D: usize, K: LaneLoop<D>>(
+    law: &ContactLaw,
+    dt: f64,
+    pairs: &mut [Pair<D>],
+    g: KernelIn<'_, D>,
+    out: KernelOut<'_, D>,
+) -> (f64, usize, usize) {
+    K::run::<4, Avx>(law, dt, pairs, g, out)
+}
 
 /// `N` lanes of f64 in one register: the operations the loop needs. Every
 /// method is `unsafe` to call outside a loop instance compiled for its
-/// instruction set (`#[target_feature(enable = "sse2")]` or `"avx"`: the
-/// `contact_loop_sse2` and `contact_loop_avx` of each loop), into which it is
-/// inlined.
+/// instruction set ([`contact_loop_sse2`], [`contact_loop_avx`]), into which
+/// it is inlined.
 pub(super) trait Lanes<const N: usize>: Copy {
     fn splat(x: f64) -> Self;
     fn of(x: [f64; N]) -> Self;
@@ -114,8 +170,8 @@ impl Lanes<2> for Sse2 {
 #[derive(Clone, Copy)]
 pub(super) struct Avx(__m256d);
 
-// SAFETY (every `unsafe` block of this impl): only reached through the
-// loops' `contact_loop_avx`, which run only where the CPU has AVX (detected at
+// SAFETY (every `unsafe` block of this impl): only reached through
+// [`contact_loop_avx`], which runs only where the CPU has AVX (detected at
 // run time); the loads and stores touch the bytes of `Vect<2>`s and
 // `[f64; 4]`s.
 impl Lanes<4> for Avx {
@@ -192,5 +248,85 @@ impl Lanes<4> for Avx {
             Vect::<2>::new(a[2], a[3]),
             Vect::<2>::new(b[2], b[3]),
         ]
+    }
+}
+
+/// The check both lane loops' tests make: `K`'s loop at both widths (AVX
+/// where the CPU has it) gives the generic loop's forces, torques, contact
+/// counts, springs and largest overlap bit for bit, and the case covers
+/// sliding and sticking contacts and, with more than ten grains, touching
+/// and separate pairs.
+#[cfg(test)]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn assert_lanes_are_the_generic_loop<const D: usize, K: LaneLoop<D>>(
+    law: &ContactLaw,
+    dt: f64,
+    pairs: &[Pair<D>],
+    pos: &[Vect<D>],
+    vel: &[Vect<D>],
+    omega: &[nalgebra::Vector3<f64>],
+    radius: &[f64],
+    force0: Vect<D>,
+    torque0: nalgebra::Vector3<f64>,
+) where
+    nalgebra::Const<D>: super::Dim<D>,
+{
+    let count = pos.len();
+    let run = |width: usize, law: &ContactLaw| {
+        let mut pairs = pairs.to_vec();
+        let mut force = vec![force0; count];
+        let mut torque = vec![torque0; count];
+        let mut contacts = vec![0u32; count];
+        let g = KernelIn {
+            pos,
+            vel,
+            omega,
+            radius,
+        };
+        let out = KernelOut {
+            force: &mut force,
+            torque: &mut torque,
+            contacts: &mut contacts,
+        };
+        let max = match width {
+            // SAFETY: SSE2 is part of the x86-64 baseline.
+            2 => unsafe { contact_loop_sse2::<D, K>(law, dt, &mut pairs, g, out) },
+            // SAFETY: only where the CPU has AVX (checked below).
+            4 => unsafe { contact_loop_avx::<D, K>(law, dt, &mut pairs, g, out) },
+            _ => super::contact_loop_with::<D, nalgebra::Const<D>, super::Hooke, false>(
+                law, dt, &mut pairs, g, out,
+            ),
+        };
+        let bits = |v: &mut dyn Iterator<Item = f64>| v.map(f64::to_bits).collect::<Vec<u64>>();
+        (
+            bits(&mut force.iter().flat_map(|f| f.iter().copied())),
+            bits(&mut torque.iter().flat_map(|t| t.iter().copied())),
+            contacts,
+            bits(&mut pairs.iter().flat_map(|p| p.xi.iter().copied())),
+            max.0.to_bits(),
+            max.1,
+            max.2,
+        )
+    };
+    let generic = run(1, law);
+    assert_eq!(generic, run(2, law), "{count} grains, SSE2");
+    if std::arch::is_x86_feature_detected!("avx") {
+        assert_eq!(generic, run(4, law), "{count} grains, AVX");
+    }
+    // the case covers touching and (in the larger boxes) separate pairs,
+    // sticking and sliding contacts
+    let touching = generic.2.iter().sum::<u32>() as usize / 2;
+    let sticky = ContactLaw { mu: 1e12, ..*law };
+    let no_slip = run(1, &sticky);
+    let slid = (0..pairs.len())
+        .filter(|&k| generic.3[D * k] != no_slip.3[D * k])
+        .count();
+    assert!(slid > 0 && slid < touching, "{slid} of {touching} slid");
+    if count > 10 {
+        assert!(
+            touching > 10 && touching < pairs.len(),
+            "{touching} of {} touch",
+            pairs.len()
+        );
     }
 }

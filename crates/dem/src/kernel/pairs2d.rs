@@ -19,56 +19,32 @@
 
 use nalgebra::Const;
 
-use super::lanes::{Avx, Lanes, Sse2};
-use super::{Hooke, KernelIn, KernelOut, Pair, PairState, pair_force_with};
+use super::lanes::{LaneLoop, Lanes};
+use super::{Hooke, KernelIn, KernelOut, Pair, contact_loop_with};
 use crate::contact::ContactLaw;
 use crate::contact::tangential::coulomb_limit;
 use crate::space::Vect;
 
-/// [`super::contact_loop_with`]`::<2, Const<2>, Hooke, false>`, as fast as
-/// the CPU allows (the same bits on every x86-64 CPU).
-pub(super) fn contact_loop(
-    law: &ContactLaw,
-    dt: f64,
-    pairs: &mut [Pair<2>],
-    g: KernelIn<'_, 2>,
-    out: KernelOut<'_, 2>,
-) -> (f64, usize, usize) {
-    if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX.
-        unsafe { contact_loop_avx(law, dt, pairs, g, out) }
-    } else {
-        // SAFETY: SSE2 is part of the x86-64 baseline.
-        unsafe { contact_loop_sse2(law, dt, pairs, g, out) }
+/// [`super::contact_loop_with`]`::<2, Const<2>, Hooke, false>` in lanes
+/// ([`super::lanes::contact_loop`] picks their width).
+pub(super) struct Paired2d;
+
+impl LaneLoop<2> for Paired2d {
+    /// The pairs `N` at a time in the lanes of `L`, the remainder by the
+    /// generic loop.
+    #[inline(always)]
+    fn run<const N: usize, L: Lanes<N>>(
+        law: &ContactLaw,
+        dt: f64,
+        pairs: &mut [Pair<2>],
+        g: KernelIn<'_, 2>,
+        out: KernelOut<'_, 2>,
+    ) -> (f64, usize, usize) {
+        lanes_loop::<N, L>(law, dt, pairs, g, out)
     }
 }
 
-/// [`lanes_loop`] two pairs at a time.
-#[target_feature(enable = "sse2")]
-fn contact_loop_sse2(
-    law: &ContactLaw,
-    dt: f64,
-    pairs: &mut [Pair<2>],
-    g: KernelIn<'_, 2>,
-    out: KernelOut<'_, 2>,
-) -> (f64, usize, usize) {
-    lanes_loop::<2, Sse2>(law, dt, pairs, g, out)
-}
-
-/// [`lanes_loop`] four pairs at a time.
-#[target_feature(enable = "avx")]
-fn contact_loop_avx(
-    law: &ContactLaw,
-    dt: f64,
-    pairs: &mut [Pair<2>],
-    g: KernelIn<'_, 2>,
-    out: KernelOut<'_, 2>,
-) -> (f64, usize, usize) {
-    lanes_loop::<4, Avx>(law, dt, pairs, g, out)
-}
-
-/// The loop, `N` pairs at a time in the lanes of `L`, the remainder by the
-/// scalar kernel.
+/// [`LaneLoop::run`] of [`Paired2d`].
 #[inline(always)]
 fn lanes_loop<const N: usize, L: Lanes<N>>(
     law: &ContactLaw,
@@ -176,40 +152,34 @@ fn lanes_loop<const N: usize, L: Lanes<N>>(
             contacts[j] += 1;
         }
     }
-    for p in chunks.into_remainder() {
-        let (i, j) = (p.i as usize, p.j as usize);
-        let s = PairState {
-            r: pos[i] - (pos[j] + p.shift),
-            radius_i: radius[i],
-            radius_j: radius[j],
-            dv: vel[i] - vel[j],
-            spin_i: omega[i][1],
-            spin_j: omega[j][1],
-        };
-        let Some(c) =
-            pair_force_with::<2, Const<2>, Hooke, false>(law, dt, &s, &mut p.xi, &mut p.xi_roll)
-        else {
-            continue;
-        };
-        if c.delta > max_ov.0 {
-            max_ov = (c.delta, i, j);
-        }
-        force[i] += c.force;
-        force[j] -= c.force;
-        torque[i][1] += c.torque_i;
-        torque[j][1] += c.torque_j;
-        contacts[i] += 1;
-        contacts[j] += 1;
+    // the remainder, fewer than N pairs, by the generic loop (its largest
+    // overlap replaces the lanes' only if larger, as in one scan)
+    let g = KernelIn {
+        pos,
+        vel,
+        omega,
+        radius,
+    };
+    let out = KernelOut {
+        force,
+        torque,
+        contacts,
+    };
+    let tail =
+        contact_loop_with::<2, Const<2>, Hooke, false>(law, dt, chunks.into_remainder(), g, out);
+    if tail.0 > max_ov.0 {
+        max_ov = tail;
     }
     max_ov
 }
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::{Const, Vector3};
+    use nalgebra::Vector3;
     use rand::{RngExt, SeedableRng};
 
-    use super::super::{Hooke, KernelIn, KernelOut, Pair, contact_loop_with};
+    use super::super::{Pair, lanes};
+    use super::Paired2d;
     use crate::contact::ContactLaw;
     use crate::space::Vect;
 
@@ -269,66 +239,17 @@ mod tests {
             if pairs.len() % 2 == 0 {
                 pairs.pop();
             }
-            let run = |width: usize, law: &ContactLaw| {
-                let mut pairs = pairs.clone();
-                let mut force = vec![Vect::<2>::new(0.0, -1.0); count];
-                let mut torque = vec![Vector3::zeros(); count];
-                let mut contacts = vec![0u32; count];
-                let g = KernelIn {
-                    pos: &pos,
-                    vel: &vel,
-                    omega: &omega,
-                    radius: &radius,
-                };
-                let out = KernelOut {
-                    force: &mut force,
-                    torque: &mut torque,
-                    contacts: &mut contacts,
-                };
-                let max = match width {
-                    // SAFETY: SSE2 is part of the x86-64 baseline.
-                    2 => unsafe { super::contact_loop_sse2(law, dt, &mut pairs, g, out) },
-                    // SAFETY: only where the CPU has AVX (checked below).
-                    4 => unsafe { super::contact_loop_avx(law, dt, &mut pairs, g, out) },
-                    _ => {
-                        contact_loop_with::<2, Const<2>, Hooke, false>(law, dt, &mut pairs, g, out)
-                    }
-                };
-                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
-                let f: Vec<f64> = force.iter().flat_map(|f| [f[0], f[1]]).collect();
-                let t: Vec<f64> = torque.iter().map(|t| t[1]).collect();
-                let xi: Vec<f64> = pairs.iter().flat_map(|p| [p.xi[0], p.xi[1]]).collect();
-                (
-                    bits(&f),
-                    bits(&t),
-                    contacts,
-                    bits(&xi),
-                    max.0.to_bits(),
-                    max.1,
-                    max.2,
-                )
-            };
-            let generic = run(1, &law);
-            assert_eq!(generic, run(2, &law), "{count} grains, SSE2");
-            if std::arch::is_x86_feature_detected!("avx") {
-                assert_eq!(generic, run(4, &law), "{count} grains, AVX");
-            }
-            // the case covers touching and (in the larger boxes) separate
-            // pairs, sticking and sliding contacts
-            let touching = generic.2.iter().sum::<u32>() as usize / 2;
-            let sticky = ContactLaw { mu: 1e12, ..law };
-            let no_slip = run(1, &sticky);
-            let slid = (0..pairs.len())
-                .filter(|&k| generic.3[2 * k] != no_slip.3[2 * k])
-                .count();
-            assert!(slid > 0 && slid < touching, "{slid} of {touching} slid");
-            if count > 10 {
-                assert!(
-                    touching > 10 && touching < pairs.len(),
-                    "{touching} of {} touch",
-                    pairs.len()
-                );
-            }
+            lanes::assert_lanes_are_the_generic_loop::<2, Paired2d>(
+                &law,
+                dt,
+                &pairs,
+                &pos,
+                &vel,
+                &omega,
+                &radius,
+                Vect::<2>::new(0.0, -1.0),
+                Vector3::zeros(),
+            );
         }
     }
 }

@@ -17,127 +17,66 @@
 
 use nalgebra::{Const, Vector3};
 
-use super::lanes::{Avx, Lanes, Sse2};
-use super::{Hooke, KernelIn, KernelOut, Pair, PairState, pair_force_with};
+use super::lanes::{LaneLoop, Lanes};
+use super::{Hooke, KernelIn, KernelOut, Pair, contact_loop_with};
 use crate::contact::ContactLaw;
 use crate::contact::tangential::coulomb_limit;
 use crate::space::Vect;
 
-/// [`super::contact_loop_with`]`::<3, Const<3>, Hooke, false>`, as fast as
-/// the CPU allows (the same bits on every x86-64 CPU).
-pub(super) fn contact_loop(
-    law: &ContactLaw,
-    dt: f64,
-    pairs: &mut [Pair<3>],
-    g: KernelIn<'_, 3>,
-    out: KernelOut<'_, 3>,
-) -> (f64, usize, usize) {
-    if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX.
-        unsafe { contact_loop_avx(law, dt, pairs, g, out) }
-    } else {
-        // SAFETY: SSE2 is part of the x86-64 baseline.
-        unsafe { contact_loop_sse2(law, dt, pairs, g, out) }
-    }
-}
+/// [`super::contact_loop_with`]`::<3, Const<3>, Hooke, false>` in lanes
+/// ([`super::lanes::contact_loop`] picks their width).
+pub(super) struct Paired3d;
 
-/// [`lanes_loop`] two pairs at a time.
-#[target_feature(enable = "sse2")]
-fn contact_loop_sse2(
-    law: &ContactLaw,
-    dt: f64,
-    pairs: &mut [Pair<3>],
-    g: KernelIn<'_, 3>,
-    out: KernelOut<'_, 3>,
-) -> (f64, usize, usize) {
-    lanes_loop::<2, Sse2>(law, dt, pairs, g, out)
-}
-
-/// [`lanes_loop`] four pairs at a time.
-#[target_feature(enable = "avx")]
-fn contact_loop_avx(
-    law: &ContactLaw,
-    dt: f64,
-    pairs: &mut [Pair<3>],
-    g: KernelIn<'_, 3>,
-    out: KernelOut<'_, 3>,
-) -> (f64, usize, usize) {
-    lanes_loop::<4, Avx>(law, dt, pairs, g, out)
-}
-
-/// A 3-vector of lanes: one register per component.
+/// A 3-vector of `N` lanes: one register per component.
 #[derive(Clone, Copy)]
-struct V3<L>([L; 3]);
+struct V3<L, const N: usize>([L; 3]);
 
-impl<L: Copy> V3<L> {
+impl<L: Lanes<N>, const N: usize> V3<L, N> {
+    /// Component by component of `N` 3-vectors.
     #[inline(always)]
-    fn map2(self, b: Self, f: impl Fn(L, L) -> L) -> Self {
-        V3([
-            f(self.0[0], b.0[0]),
-            f(self.0[1], b.0[1]),
-            f(self.0[2], b.0[2]),
-        ])
-    }
-}
-
-impl<L> V3<L> {
-    /// Component `c` of `N` 3-vectors.
-    #[inline(always)]
-    fn gather<const N: usize>(v: [&Vector3<f64>; N]) -> Self
-    where
-        L: Lanes<N>,
-    {
+    fn gather(v: [&Vector3<f64>; N]) -> Self {
         V3(std::array::from_fn(|c| {
             L::of(std::array::from_fn(|l| v[l][c]))
         }))
     }
     #[inline(always)]
-    fn scatter<const N: usize>(self) -> [Vector3<f64>; N]
-    where
-        L: Lanes<N>,
-    {
+    fn scatter(self) -> [Vector3<f64>; N] {
         let [x, y, z] = self.0.map(|c| c.to());
         std::array::from_fn(|l| Vector3::new(x[l], y[l], z[l]))
     }
+    #[inline(always)]
+    fn map(self, f: impl Fn(L) -> L) -> Self {
+        V3(self.0.map(f))
+    }
+    #[inline(always)]
+    fn map2(self, b: Self, f: impl Fn(L, L) -> L) -> Self {
+        let (a, b) = (self.0, b.0);
+        V3([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2])])
+    }
     /// `self + b`, `self - b` component by component.
     #[inline(always)]
-    fn add<const N: usize>(self, b: Self) -> Self
-    where
-        L: Lanes<N>,
-    {
+    fn add(self, b: Self) -> Self {
         self.map2(b, L::add)
     }
     #[inline(always)]
-    fn sub<const N: usize>(self, b: Self) -> Self
-    where
-        L: Lanes<N>,
-    {
+    fn sub(self, b: Self) -> Self {
         self.map2(b, L::sub)
     }
     /// `self * s` for lanes of scalars `s`.
     #[inline(always)]
-    fn scale<const N: usize>(self, s: L) -> Self
-    where
-        L: Lanes<N>,
-    {
-        V3(self.0.map(|c| c.mul(s)))
+    fn scale(self, s: L) -> Self {
+        self.map(|c| c.mul(s))
     }
     /// nalgebra's `dot` of 3-vectors: `(a0 b0 + a1 b1) + a2 b2`.
     #[inline(always)]
-    fn dot<const N: usize>(self, b: Self) -> L
-    where
-        L: Lanes<N>,
-    {
+    fn dot(self, b: Self) -> L {
         let [a0, a1, a2] = self.0;
         let [b0, b1, b2] = b.0;
         a0.mul(b0).add(a1.mul(b1)).add(a2.mul(b2))
     }
     /// nalgebra's `cross`: `(a1 b2 - a2 b1, a2 b0 - a0 b2, a0 b1 - a1 b0)`.
     #[inline(always)]
-    fn cross<const N: usize>(self, b: Self) -> Self
-    where
-        L: Lanes<N>,
-    {
+    fn cross(self, b: Self) -> Self {
         let [ax, ay, az] = self.0;
         let [bx, by, bz] = b.0;
         V3([
@@ -148,8 +87,22 @@ impl<L> V3<L> {
     }
 }
 
-/// The loop, `N` pairs at a time in the lanes of `L`, the remainder by the
-/// scalar kernel.
+impl LaneLoop<3> for Paired3d {
+    /// The pairs `N` at a time in the lanes of `L`, the remainder by the
+    /// generic loop.
+    #[inline(always)]
+    fn run<const N: usize, L: Lanes<N>>(
+        law: &ContactLaw,
+        dt: f64,
+        pairs: &mut [Pair<3>],
+        g: KernelIn<'_, 3>,
+        out: KernelOut<'_, 3>,
+    ) -> (f64, usize, usize) {
+        lanes_loop::<N, L>(law, dt, pairs, g, out)
+    }
+}
+
+/// [`LaneLoop::run`] of [`Paired3d`].
 #[inline(always)]
 fn lanes_loop<const N: usize, L: Lanes<N>>(
     law: &ContactLaw,
@@ -175,9 +128,9 @@ fn lanes_loop<const N: usize, L: Lanes<N>>(
             std::array::from_fn(|l| (chunk[l].i as usize, chunk[l].j as usize));
         assert!(ij.iter().all(|&(i, j)| i < n && j < n));
         // r = x_i - (x_j + shift)
-        let pi = V3::<L>::gather(std::array::from_fn(|l| &pos[ij[l].0]));
-        let pj = V3::<L>::gather(std::array::from_fn(|l| &pos[ij[l].1]));
-        let shift = V3::<L>::gather(std::array::from_fn(|l| &chunk[l].shift));
+        let pi = V3::<L, N>::gather(std::array::from_fn(|l| &pos[ij[l].0]));
+        let pj = V3::<L, N>::gather(std::array::from_fn(|l| &pos[ij[l].1]));
+        let shift = V3::<L, N>::gather(std::array::from_fn(|l| &chunk[l].shift));
         let r = pi.sub(pj.add(shift));
         let ri = L::of(std::array::from_fn(|l| radius[ij[l].0]));
         let rj = L::of(std::array::from_fn(|l| radius[ij[l].1]));
@@ -192,32 +145,32 @@ fn lanes_loop<const N: usize, L: Lanes<N>>(
         }
         let dist = d2.sqrt();
         let delta = sum_r.sub(dist);
-        let nv = V3(r.0.map(|c| c.div(dist)));
+        let nv = r.map(|c| c.div(dist));
         let hd = half.mul(delta);
         let (ai, aj) = (ri.sub(hd), rj.sub(hd));
         // v_c = dv - (w_i a_i + w_j a_j) x n
-        let wi = V3::<L>::gather(std::array::from_fn(|l| &omega[ij[l].0]));
-        let wj = V3::<L>::gather(std::array::from_fn(|l| &omega[ij[l].1]));
+        let wi = V3::<L, N>::gather(std::array::from_fn(|l| &omega[ij[l].0]));
+        let wj = V3::<L, N>::gather(std::array::from_fn(|l| &omega[ij[l].1]));
         let w = wi.scale(ai).add(wj.scale(aj));
-        let vi = V3::<L>::gather(std::array::from_fn(|l| &vel[ij[l].0]));
-        let vj = V3::<L>::gather(std::array::from_fn(|l| &vel[ij[l].1]));
+        let vi = V3::<L, N>::gather(std::array::from_fn(|l| &vel[ij[l].0]));
+        let vj = V3::<L, N>::gather(std::array::from_fn(|l| &vel[ij[l].1]));
         let vc = vi.sub(vj).sub(w.cross(nv));
         let vn = vc.dot(nv);
         let vt = vc.sub(nv.scale(vn));
         // normal_force: max(k_n delta + gamma_n delta_dot, 0), delta_dot = -v_n
         let fnm = kn.mul(delta).add(gamma_n.mul(vn.neg())).max0();
         // tangential_force: project, stretch, trial force
-        let xi = V3::<L>::gather(std::array::from_fn(|l| &chunk[l].xi));
+        let xi = V3::<L, N>::gather(std::array::from_fn(|l| &chunk[l].xi));
         let xi = xi.sub(nv.scale(xi.dot(nv)));
         let mut xi = xi.add(vt.scale(step));
-        let mut ft = V3(xi.0.map(|c| c.mul(kt).neg())).sub(vt.scale(gamma_t));
+        let mut ft = xi.map(|c| c.mul(kt).neg()).sub(vt.scale(gamma_t));
         let fmax = mu.mul(fnm);
         let f2 = ft.dot(ft);
         let sliding = f2.gt(fmax.mul(fmax)) & touching;
         if sliding != 0 {
             // the Coulomb limit, lane by lane, by the scalar code
-            let (mut fl, mut xl) = (ft.scatter::<N>(), xi.scatter::<N>());
-            let (vl, fm, f2) = (vt.scatter::<N>(), fmax.to(), f2.to());
+            let (mut fl, mut xl) = (ft.scatter(), xi.scatter());
+            let (vl, fm, f2) = (vt.scatter(), fmax.to(), f2.to());
             for l in 0..N {
                 if sliding & (1 << l) != 0 {
                     let (f, x) = (&mut fl[l], &mut xl[l]);
@@ -229,10 +182,10 @@ fn lanes_loop<const N: usize, L: Lanes<N>>(
         }
         // moment n x f; torques -(tq a_i), -(tq a_j)
         let tq = nv.cross(ft);
-        let ti = V3(tq.scale(ai).0.map(L::neg)).scatter::<N>();
-        let tj = V3(tq.scale(aj).0.map(L::neg)).scatter::<N>();
-        let f = nv.scale(fnm).add(ft).scatter::<N>();
-        let xi = xi.scatter::<N>();
+        let ti = tq.scale(ai).map(L::neg).scatter();
+        let tj = tq.scale(aj).map(L::neg).scatter();
+        let f = nv.scale(fnm).add(ft).scatter();
+        let xi = xi.scatter();
         let delta = delta.to();
         for (l, p) in chunk.iter_mut().enumerate() {
             if touching & (1 << l) == 0 {
@@ -252,40 +205,34 @@ fn lanes_loop<const N: usize, L: Lanes<N>>(
             contacts[j] += 1;
         }
     }
-    for p in chunks.into_remainder() {
-        let (i, j) = (p.i as usize, p.j as usize);
-        let s = PairState {
-            r: pos[i] - (pos[j] + p.shift),
-            radius_i: radius[i],
-            radius_j: radius[j],
-            dv: vel[i] - vel[j],
-            spin_i: omega[i],
-            spin_j: omega[j],
-        };
-        let Some(c) =
-            pair_force_with::<3, Const<3>, Hooke, false>(law, dt, &s, &mut p.xi, &mut p.xi_roll)
-        else {
-            continue;
-        };
-        if c.delta > max_ov.0 {
-            max_ov = (c.delta, i, j);
-        }
-        force[i] += c.force;
-        force[j] -= c.force;
-        torque[i] += c.torque_i;
-        torque[j] += c.torque_j;
-        contacts[i] += 1;
-        contacts[j] += 1;
+    // the remainder, fewer than N pairs, by the generic loop (its largest
+    // overlap replaces the lanes' only if larger, as in one scan)
+    let g = KernelIn {
+        pos,
+        vel,
+        omega,
+        radius,
+    };
+    let out = KernelOut {
+        force,
+        torque,
+        contacts,
+    };
+    let tail =
+        contact_loop_with::<3, Const<3>, Hooke, false>(law, dt, chunks.into_remainder(), g, out);
+    if tail.0 > max_ov.0 {
+        max_ov = tail;
     }
     max_ov
 }
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::{Const, Vector3};
+    use nalgebra::Vector3;
     use rand::{RngExt, SeedableRng};
 
-    use super::super::{Hooke, KernelIn, KernelOut, Pair, contact_loop_with};
+    use super::super::{Pair, lanes};
+    use super::Paired3d;
     use crate::contact::ContactLaw;
     use crate::space::Vect;
 
@@ -337,68 +284,17 @@ mod tests {
             if pairs.len() % 4 == 0 {
                 pairs.pop();
             }
-            let run = |width: usize, law: &ContactLaw| {
-                let mut pairs = pairs.clone();
-                let mut force = vec![Vect::<3>::new(0.0, 0.0, -1.0); count];
-                let mut torque = vec![Vector3::new(0.1, -0.2, 0.3); count];
-                let mut contacts = vec![0u32; count];
-                let g = KernelIn {
-                    pos: &pos,
-                    vel: &vel,
-                    omega: &omega,
-                    radius: &radius,
-                };
-                let out = KernelOut {
-                    force: &mut force,
-                    torque: &mut torque,
-                    contacts: &mut contacts,
-                };
-                let max = match width {
-                    // SAFETY: SSE2 is part of the x86-64 baseline.
-                    2 => unsafe { super::contact_loop_sse2(law, dt, &mut pairs, g, out) },
-                    // SAFETY: only where the CPU has AVX (checked below).
-                    4 => unsafe { super::contact_loop_avx(law, dt, &mut pairs, g, out) },
-                    _ => {
-                        contact_loop_with::<3, Const<3>, Hooke, false>(law, dt, &mut pairs, g, out)
-                    }
-                };
-                let bits = |v: &[Vector3<f64>]| {
-                    v.iter()
-                        .flat_map(|x| x.iter().map(|c| c.to_bits()).collect::<Vec<u64>>())
-                        .collect::<Vec<u64>>()
-                };
-                let xi: Vec<Vector3<f64>> = pairs.iter().map(|p| p.xi).collect();
-                (
-                    bits(&force),
-                    bits(&torque),
-                    contacts,
-                    bits(&xi),
-                    max.0.to_bits(),
-                    max.1,
-                    max.2,
-                )
-            };
-            let generic = run(1, &law);
-            assert_eq!(generic, run(2, &law), "{count} grains, SSE2");
-            if std::arch::is_x86_feature_detected!("avx") {
-                assert_eq!(generic, run(4, &law), "{count} grains, AVX");
-            }
-            // touching and (in the larger boxes) separate pairs, sticking and
-            // sliding contacts
-            let touching = generic.2.iter().sum::<u32>() as usize / 2;
-            let sticky = ContactLaw { mu: 1e12, ..law };
-            let no_slip = run(1, &sticky);
-            let slid = (0..pairs.len())
-                .filter(|&k| generic.3[3 * k] != no_slip.3[3 * k])
-                .count();
-            assert!(slid > 0 && slid < touching, "{slid} of {touching} slid");
-            if count > 10 {
-                assert!(
-                    touching > 10 && touching < pairs.len(),
-                    "{touching} of {} touch",
-                    pairs.len()
-                );
-            }
+            lanes::assert_lanes_are_the_generic_loop::<3, Paired3d>(
+                &law,
+                dt,
+                &pairs,
+                &pos,
+                &vel,
+                &omega,
+                &radius,
+                Vect::<3>::new(0.0, 0.0, -1.0),
+                Vector3::new(0.1, -0.2, 0.3),
+            );
         }
     }
 }
