@@ -608,6 +608,24 @@ fn table_impacts_keeps_the_first_impacts_of_every_cell() {
     assert_eq!(cut.n_impacts(), 2 * s.cells());
 }
 
+/// Run `f` on the default problem (seed 1) with the splash table at `table`
+/// (relative to the workspace root).
+fn with_table<R>(table: &str, f: impl FnOnce(&Problem<'_>) -> R) -> R {
+    let (physics, tcfg) = (Physics::default(), TrajectoryConfig::default());
+    let cfg = SteadyConfig {
+        table: table.into(),
+        ..SteadyConfig::default()
+    };
+    let splash = steady::read_table(&cfg).unwrap();
+    f(&Problem {
+        physics: &physics,
+        trajectory: &tcfg,
+        steady: &cfg,
+        splash: &splash,
+        seed: 1,
+    })
+}
+
 /// The wide table's second branch: at u* >= 0.45 m/s the clean-stage
 /// population, held fixed, has `Lambda(T) > 1` up to (or its root within
 /// 1e-3 of `1 - T` below) the largest bed stress it can carry, `T ~ 0.997`;
@@ -619,45 +637,34 @@ fn table_impacts_keeps_the_first_impacts_of_every_cell() {
 /// saltation impacts at ~20 deg). About 2 s in release (7 s on a loaded machine).
 #[test]
 fn wide_table_finds_the_saltation_branch_at_high_u_star() {
-    let (physics, tcfg) = (Physics::default(), TrajectoryConfig::default());
-    let cfg = SteadyConfig {
-        table: "data/splash_table_wide.h5".into(),
-        ..SteadyConfig::default()
-    };
-    let table = steady::read_table(&cfg).unwrap();
-    let p = Problem {
-        physics: &physics,
-        trajectory: &tcfg,
-        steady: &cfg,
-        splash: &table,
-        seed: 1,
-    };
-    let mut q = Vec::new();
-    for (u, max_fraction) in [(0.45, 0.99), (0.6, 0.997)] {
-        let s = p.steady_state(u).unwrap();
-        println!(
-            "u* = {u}: {:?}, T = {:.5}, Q = {:.4e} kg/m/s, impacts {:.3} m/s at {:.1} deg",
-            s.outcome,
-            s.bed_stress_fraction,
-            s.transport_rate,
-            s.mean_impact_speed,
-            s.mean_impact_angle_deg
-        );
-        assert_eq!(s.outcome, Outcome::Converged, "u* = {u}");
+    with_table("data/splash_table_wide.h5", |p| {
+        let mut q = Vec::new();
+        for (u, max_fraction) in [(0.45, 0.99), (0.6, 0.997)] {
+            let s = p.steady_state(u).unwrap();
+            println!(
+                "u* = {u}: {:?}, T = {:.5}, Q = {:.4e} kg/m/s, impacts {:.3} m/s at {:.1} deg",
+                s.outcome,
+                s.bed_stress_fraction,
+                s.transport_rate,
+                s.mean_impact_speed,
+                s.mean_impact_angle_deg
+            );
+            assert_eq!(s.outcome, Outcome::Converged, "u* = {u}");
+            assert!(
+                s.bed_stress_fraction < max_fraction,
+                "u* = {u}: T = {}",
+                s.bed_stress_fraction
+            );
+            q.push(s.transport_rate);
+        }
+        // the saltation branch: Q(0.45) ~ 0.024, Q(0.6) ~ 0.054 kg/m/s
+        assert!((0.01..0.04).contains(&q[0]), "Q(0.45) = {}", q[0]);
         assert!(
-            s.bed_stress_fraction < max_fraction,
-            "u* = {u}: T = {}",
-            s.bed_stress_fraction
+            (0.03..0.08).contains(&q[1]) && q[1] > q[0],
+            "Q(0.6) = {}",
+            q[1]
         );
-        q.push(s.transport_rate);
-    }
-    // the saltation branch: Q(0.45) ~ 0.024, Q(0.6) ~ 0.054 kg/m/s
-    assert!((0.01..0.04).contains(&q[0]), "Q(0.45) = {}", q[0]);
-    assert!(
-        (0.03..0.08).contains(&q[1]) && q[1] > q[0],
-        "Q(0.6) = {}",
-        q[1]
-    );
+    });
 }
 
 /// Just above the impact threshold a generation's population can replace
@@ -669,55 +676,44 @@ fn wide_table_finds_the_saltation_branch_at_high_u_star() {
 /// next generations go on from it, and the point converges to a small flux.
 #[test]
 fn a_subcritical_generation_just_above_the_threshold_does_not_stall_the_point() {
-    let (physics, tcfg) = (Physics::default(), TrajectoryConfig::default());
-    let cfg = SteadyConfig {
-        table: "data/splash_table_3d_wide.h5".into(),
-        ..SteadyConfig::default()
-    };
-    let table = steady::read_table(&cfg).unwrap();
-    let p = Problem {
-        physics: &physics,
-        trajectory: &tcfg,
-        steady: &cfg,
-        splash: &table,
-        seed: 1,
-    };
-    let s = p.steady_state(0.15).unwrap();
-    let coupled = |g: usize| {
-        s.history
+    with_table("data/splash_table_3d_wide.h5", |p| {
+        let s = p.steady_state(0.15).unwrap();
+        let coupled = |g: usize| {
+            s.history
+                .iter()
+                .filter(|i| i.stage == Stage::Coupled(g))
+                .count()
+        };
+        println!(
+            "{:?}: Q = {:.3e} kg/m/s, {} ensembles, generation 1: {} wind solves",
+            s.outcome,
+            s.transport_rate,
+            s.history.len(),
+            coupled(1)
+        );
+        // generation 1 ends at T = 0 within a few solves, not after 60
+        assert!(
+            coupled(1) < 10,
+            "{} wind solves in generation 1",
+            coupled(1)
+        );
+        let last_of_1 = s
+            .history
             .iter()
-            .filter(|i| i.stage == Stage::Coupled(g))
-            .count()
-    };
-    println!(
-        "{:?}: Q = {:.3e} kg/m/s, {} ensembles, generation 1: {} wind solves",
-        s.outcome,
-        s.transport_rate,
-        s.history.len(),
-        coupled(1)
-    );
-    // generation 1 ends at T = 0 within a few solves, not after 60
-    assert!(
-        coupled(1) < 10,
-        "{} wind solves in generation 1",
-        coupled(1)
-    );
-    let last_of_1 = s
-        .history
-        .iter()
-        .rfind(|i| i.stage == Stage::Coupled(1))
-        .unwrap();
-    assert_eq!(last_of_1.bed_stress_fraction, 0.0);
-    assert!(
-        last_of_1.replacement < 1.0,
-        "Lambda(0) = {}",
-        last_of_1.replacement
-    );
-    assert_eq!(s.outcome, Outcome::Converged);
-    // a small flux: positive, far below the 3D wide table's Q(0.3) ~ 5e-3 kg/m/s
-    assert!(
-        s.transport_rate > 0.0 && s.transport_rate < 1e-3,
-        "Q = {}",
-        s.transport_rate
-    );
+            .rfind(|i| i.stage == Stage::Coupled(1))
+            .unwrap();
+        assert_eq!(last_of_1.bed_stress_fraction, 0.0);
+        assert!(
+            last_of_1.replacement < 1.0,
+            "Lambda(0) = {}",
+            last_of_1.replacement
+        );
+        assert_eq!(s.outcome, Outcome::Converged);
+        // a small flux: positive, far below the 3D wide table's Q(0.3) ~ 5e-3 kg/m/s
+        assert!(
+            s.transport_rate > 0.0 && s.transport_rate < 1e-3,
+            "Q = {}",
+            s.transport_rate
+        );
+    });
 }
