@@ -165,6 +165,11 @@ pub enum Search {
     Subcritical { hi: f64 },
 }
 
+/// The search coordinate `x = ln(1 - T)`.
+fn x(t: f64) -> f64 {
+    (1.0 - t).ln()
+}
+
 /// `T` with `1 - T` the geometric mean of `1 - lo` and `1 - hi`.
 fn geometric_mid(lo: f64, hi: f64) -> f64 {
     1.0 - ((1.0 - lo) * (1.0 - hi)).sqrt()
@@ -208,7 +213,6 @@ pub fn find_stress_fraction<E>(
     let mut verify = false;
     // whether `Lambda(0)` of this population has been probed (module docs)
     let mut zero_verified = false;
-    let x = |t: f64| (1.0 - t).ln();
     for _ in 0..max_solves {
         if verify {
             verify = false;
@@ -351,11 +355,11 @@ pub fn slope_of(probes: &[(f64, f64)]) -> Option<f64> {
     if last.len() < 2 {
         return None;
     }
-    let xm = last.iter().map(|(t, _)| (1.0 - t).ln()).sum::<f64>() / n;
+    let xm = last.iter().map(|&(t, _)| x(t)).sum::<f64>() / n;
     let fm = last.iter().map(|(_, f)| f).sum::<f64>() / n;
     let (mut sxf, mut sxx) = (0.0, 0.0);
     for &(t, f) in &last {
-        let dx = (1.0 - t).ln() - xm;
+        let dx = x(t) - xm;
         sxf += dx * (f - fm);
         sxx += dx * dx;
     }
@@ -375,9 +379,6 @@ mod tests {
         verify: 1e-4,
     };
 
-    fn x(t: f64) -> f64 {
-        (1.0 - t).ln()
-    }
 
     /// A probe whose wind is exact: `Lambda(T) - 1 = f(x(T))`, every wind
     /// solve reaching half its tolerance; the trials are recorded.
