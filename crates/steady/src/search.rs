@@ -379,7 +379,6 @@ mod tests {
         verify: 1e-4,
     };
 
-
     /// A probe whose wind is exact: `Lambda(T) - 1 = f(x(T))`, every wind
     /// solve reaching half its tolerance; the trials are recorded.
     fn exact<'a>(

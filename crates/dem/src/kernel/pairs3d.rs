@@ -98,132 +98,125 @@ impl LaneLoop<3> for Paired3d {
         g: KernelIn<'_, 3>,
         out: KernelOut<'_, 3>,
     ) -> (f64, usize, usize) {
-        lanes_loop::<N, L>(law, dt, pairs, g, out)
-    }
-}
-
-/// [`LaneLoop::run`] of [`Paired3d`].
-#[inline(always)]
-fn lanes_loop<const N: usize, L: Lanes<N>>(
-    law: &ContactLaw,
-    dt: f64,
-    pairs: &mut [Pair<3>],
-    g: KernelIn<'_, 3>,
-    out: KernelOut<'_, 3>,
-) -> (f64, usize, usize) {
-    let n = g.pos.len();
-    let (pos, vel, omega, radius) = (g.pos, &g.vel[..n], &g.omega[..n], &g.radius[..n]);
-    let (force, torque, contacts) = (
-        &mut out.force[..n],
-        &mut out.torque[..n],
-        &mut out.contacts[..n],
-    );
-    let mut max_ov = (0.0f64, 0usize, 0usize);
-    let (kn, gamma_n) = (L::splat(law.kn), L::splat(law.gamma_n));
-    let (kt, gamma_t) = (L::splat(law.kt), L::splat(law.gamma_t));
-    let (mu, step, half) = (L::splat(law.mu), L::splat(dt), L::splat(0.5));
-    let mut chunks = pairs.chunks_exact_mut(N);
-    for chunk in &mut chunks {
-        let ij: [(usize, usize); N] =
-            std::array::from_fn(|l| (chunk[l].i as usize, chunk[l].j as usize));
-        assert!(ij.iter().all(|&(i, j)| i < n && j < n));
-        // r = x_i - (x_j + shift)
-        let pi = V3::<L, N>::gather(std::array::from_fn(|l| &pos[ij[l].0]));
-        let pj = V3::<L, N>::gather(std::array::from_fn(|l| &pos[ij[l].1]));
-        let shift = V3::<L, N>::gather(std::array::from_fn(|l| &chunk[l].shift));
-        let r = pi.sub(pj.add(shift));
-        let ri = L::of(std::array::from_fn(|l| radius[ij[l].0]));
-        let rj = L::of(std::array::from_fn(|l| radius[ij[l].1]));
-        let d2 = r.dot(r);
-        let sum_r = ri.add(rj);
-        let touching = d2.lt(sum_r.mul(sum_r));
-        if touching == 0 {
-            for p in chunk.iter_mut() {
-                p.xi = Vect::zeros();
-            }
-            continue;
-        }
-        let dist = d2.sqrt();
-        let delta = sum_r.sub(dist);
-        let nv = r.map(|c| c.div(dist));
-        let hd = half.mul(delta);
-        let (ai, aj) = (ri.sub(hd), rj.sub(hd));
-        // v_c = dv - (w_i a_i + w_j a_j) x n
-        let wi = V3::<L, N>::gather(std::array::from_fn(|l| &omega[ij[l].0]));
-        let wj = V3::<L, N>::gather(std::array::from_fn(|l| &omega[ij[l].1]));
-        let w = wi.scale(ai).add(wj.scale(aj));
-        let vi = V3::<L, N>::gather(std::array::from_fn(|l| &vel[ij[l].0]));
-        let vj = V3::<L, N>::gather(std::array::from_fn(|l| &vel[ij[l].1]));
-        let vc = vi.sub(vj).sub(w.cross(nv));
-        let vn = vc.dot(nv);
-        let vt = vc.sub(nv.scale(vn));
-        // normal_force: max(k_n delta + gamma_n delta_dot, 0), delta_dot = -v_n
-        let fnm = kn.mul(delta).add(gamma_n.mul(vn.neg())).max0();
-        // tangential_force: project, stretch, trial force
-        let xi = V3::<L, N>::gather(std::array::from_fn(|l| &chunk[l].xi));
-        let xi = xi.sub(nv.scale(xi.dot(nv)));
-        let mut xi = xi.add(vt.scale(step));
-        let mut ft = xi.map(|c| c.mul(kt).neg()).sub(vt.scale(gamma_t));
-        let fmax = mu.mul(fnm);
-        let f2 = ft.dot(ft);
-        let sliding = f2.gt(fmax.mul(fmax)) & touching;
-        if sliding != 0 {
-            // the Coulomb limit, lane by lane, by the scalar code
-            let (mut fl, mut xl) = (ft.scatter(), xi.scatter());
-            let (vl, fm, f2) = (vt.scatter(), fmax.to(), f2.to());
-            for l in 0..N {
-                if sliding & (1 << l) != 0 {
-                    let (f, x) = (&mut fl[l], &mut xl[l]);
-                    coulomb_limit(f, x, &vl[l], f2[l], fm[l], law.kt, law.gamma_t);
+        let n = g.pos.len();
+        let (pos, vel, omega, radius) = (g.pos, &g.vel[..n], &g.omega[..n], &g.radius[..n]);
+        let (force, torque, contacts) = (
+            &mut out.force[..n],
+            &mut out.torque[..n],
+            &mut out.contacts[..n],
+        );
+        let mut max_ov = (0.0f64, 0usize, 0usize);
+        let (kn, gamma_n) = (L::splat(law.kn), L::splat(law.gamma_n));
+        let (kt, gamma_t) = (L::splat(law.kt), L::splat(law.gamma_t));
+        let (mu, step, half) = (L::splat(law.mu), L::splat(dt), L::splat(0.5));
+        let mut chunks = pairs.chunks_exact_mut(N);
+        for chunk in &mut chunks {
+            let ij: [(usize, usize); N] =
+                std::array::from_fn(|l| (chunk[l].i as usize, chunk[l].j as usize));
+            assert!(ij.iter().all(|&(i, j)| i < n && j < n));
+            // r = x_i - (x_j + shift)
+            let pi = V3::<L, N>::gather(std::array::from_fn(|l| &pos[ij[l].0]));
+            let pj = V3::<L, N>::gather(std::array::from_fn(|l| &pos[ij[l].1]));
+            let shift = V3::<L, N>::gather(std::array::from_fn(|l| &chunk[l].shift));
+            let r = pi.sub(pj.add(shift));
+            let ri = L::of(std::array::from_fn(|l| radius[ij[l].0]));
+            let rj = L::of(std::array::from_fn(|l| radius[ij[l].1]));
+            let d2 = r.dot(r);
+            let sum_r = ri.add(rj);
+            let touching = d2.lt(sum_r.mul(sum_r));
+            if touching == 0 {
+                for p in chunk.iter_mut() {
+                    p.xi = Vect::zeros();
                 }
-            }
-            ft = V3::gather(std::array::from_fn(|l| &fl[l]));
-            xi = V3::gather(std::array::from_fn(|l| &xl[l]));
-        }
-        // moment n x f; torques -(tq a_i), -(tq a_j)
-        let tq = nv.cross(ft);
-        let ti = tq.scale(ai).map(L::neg).scatter();
-        let tj = tq.scale(aj).map(L::neg).scatter();
-        let f = nv.scale(fnm).add(ft).scatter();
-        let xi = xi.scatter();
-        let delta = delta.to();
-        for (l, p) in chunk.iter_mut().enumerate() {
-            if touching & (1 << l) == 0 {
-                p.xi = Vect::zeros();
                 continue;
             }
-            let (i, j) = ij[l];
-            p.xi = xi[l];
-            if delta[l] > max_ov.0 {
-                max_ov = (delta[l], i, j);
+            let dist = d2.sqrt();
+            let delta = sum_r.sub(dist);
+            let nv = r.map(|c| c.div(dist));
+            let hd = half.mul(delta);
+            let (ai, aj) = (ri.sub(hd), rj.sub(hd));
+            // v_c = dv - (w_i a_i + w_j a_j) x n
+            let wi = V3::<L, N>::gather(std::array::from_fn(|l| &omega[ij[l].0]));
+            let wj = V3::<L, N>::gather(std::array::from_fn(|l| &omega[ij[l].1]));
+            let w = wi.scale(ai).add(wj.scale(aj));
+            let vi = V3::<L, N>::gather(std::array::from_fn(|l| &vel[ij[l].0]));
+            let vj = V3::<L, N>::gather(std::array::from_fn(|l| &vel[ij[l].1]));
+            let vc = vi.sub(vj).sub(w.cross(nv));
+            let vn = vc.dot(nv);
+            let vt = vc.sub(nv.scale(vn));
+            // normal_force: max(k_n delta + gamma_n delta_dot, 0), delta_dot = -v_n
+            let fnm = kn.mul(delta).add(gamma_n.mul(vn.neg())).max0();
+            // tangential_force: project, stretch, trial force
+            let xi = V3::<L, N>::gather(std::array::from_fn(|l| &chunk[l].xi));
+            let xi = xi.sub(nv.scale(xi.dot(nv)));
+            let mut xi = xi.add(vt.scale(step));
+            let mut ft = xi.map(|c| c.mul(kt).neg()).sub(vt.scale(gamma_t));
+            let fmax = mu.mul(fnm);
+            let f2 = ft.dot(ft);
+            let sliding = f2.gt(fmax.mul(fmax)) & touching;
+            if sliding != 0 {
+                // the Coulomb limit, lane by lane, by the scalar code
+                let (mut fl, mut xl) = (ft.scatter(), xi.scatter());
+                let (vl, fm, f2) = (vt.scatter(), fmax.to(), f2.to());
+                for l in 0..N {
+                    if sliding & (1 << l) != 0 {
+                        let (f, x) = (&mut fl[l], &mut xl[l]);
+                        coulomb_limit(f, x, &vl[l], f2[l], fm[l], law.kt, law.gamma_t);
+                    }
+                }
+                ft = V3::gather(std::array::from_fn(|l| &fl[l]));
+                xi = V3::gather(std::array::from_fn(|l| &xl[l]));
             }
-            force[i] += f[l];
-            force[j] -= f[l];
-            torque[i] += ti[l];
-            torque[j] += tj[l];
-            contacts[i] += 1;
-            contacts[j] += 1;
+            // moment n x f; torques -(tq a_i), -(tq a_j)
+            let tq = nv.cross(ft);
+            let ti = tq.scale(ai).map(L::neg).scatter();
+            let tj = tq.scale(aj).map(L::neg).scatter();
+            let f = nv.scale(fnm).add(ft).scatter();
+            let xi = xi.scatter();
+            let delta = delta.to();
+            for (l, p) in chunk.iter_mut().enumerate() {
+                if touching & (1 << l) == 0 {
+                    p.xi = Vect::zeros();
+                    continue;
+                }
+                let (i, j) = ij[l];
+                p.xi = xi[l];
+                if delta[l] > max_ov.0 {
+                    max_ov = (delta[l], i, j);
+                }
+                force[i] += f[l];
+                force[j] -= f[l];
+                torque[i] += ti[l];
+                torque[j] += tj[l];
+                contacts[i] += 1;
+                contacts[j] += 1;
+            }
         }
+        // the remainder, fewer than N pairs, by the generic loop (its largest
+        // overlap replaces the lanes' only if larger, as in one scan)
+        let g = KernelIn {
+            pos,
+            vel,
+            omega,
+            radius,
+        };
+        let out = KernelOut {
+            force,
+            torque,
+            contacts,
+        };
+        let tail = contact_loop_with::<3, Const<3>, Hooke, false>(
+            law,
+            dt,
+            chunks.into_remainder(),
+            g,
+            out,
+        );
+        if tail.0 > max_ov.0 {
+            max_ov = tail;
+        }
+        max_ov
     }
-    // the remainder, fewer than N pairs, by the generic loop (its largest
-    // overlap replaces the lanes' only if larger, as in one scan)
-    let g = KernelIn {
-        pos,
-        vel,
-        omega,
-        radius,
-    };
-    let out = KernelOut {
-        force,
-        torque,
-        contacts,
-    };
-    let tail =
-        contact_loop_with::<3, Const<3>, Hooke, false>(law, dt, chunks.into_remainder(), g, out);
-    if tail.0 > max_ov.0 {
-        max_ov = tail;
-    }
-    max_ov
 }
 
 #[cfg(test)]
