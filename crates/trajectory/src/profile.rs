@@ -178,8 +178,8 @@ impl<'g> ProfileTally<'g> {
         // when z goes from > e to <= e (edge 0, the bed, is handled by
         // liftoff/landing).
         if zb > za {
-            let first = e.partition_point(|&v| v < za).max(1);
-            let last = e.partition_point(|&v| v < zb);
+            let first = edges_below(e, za, self.bin + 1).max(1);
+            let last = edges_below(e, zb, first);
             let mut z = za;
             for k in first..last {
                 let tc = d.crossing_between(1, e[k], (t, z), (tb, zb));
@@ -195,8 +195,8 @@ impl<'g> ProfileTally<'g> {
                 x = xc;
             }
         } else if zb < za {
-            let first = e.partition_point(|&v| v < zb).max(1);
-            let last = e.partition_point(|&v| v < za);
+            let last = edges_below(e, za, self.bin + 1);
+            let first = edges_below(e, zb, last).max(1);
             let mut z = za;
             for k in (first..last).rev() {
                 let tc = d.crossing_between(1, e[k], (t, z), (tb, zb));
@@ -215,6 +215,22 @@ impl<'g> ProfileTally<'g> {
         self.time[self.bin] += w * (tb - t) * d.h;
         self.distance[self.bin] += w * (d.value(0, tb) - x);
     }
+}
+
+/// The number of `edges` below `z` (`edges.partition_point(|&e| e < z)`),
+/// found by walking from the guess `from` (clamped to the edges): a hop
+/// crosses a few edges per step, so the walk from the bin it is in takes as
+/// many comparisons as edges crossed, where a binary search over the grid
+/// takes its logarithm every time. The result does not depend on `from`.
+fn edges_below(edges: &[f64], z: f64, from: usize) -> usize {
+    let mut k = from.min(edges.len());
+    while k > 0 && edges[k - 1] >= z {
+        k -= 1;
+    }
+    while k < edges.len() && edges[k] < z {
+        k += 1;
+    }
+    k
 }
 
 /// Height profiles of a steady population of hops (see the module doc).
@@ -294,6 +310,27 @@ impl Profiles {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The walk from any guess finds the binary search's count, including
+    /// heights on an edge, below the bed and above the top.
+    #[test]
+    fn edge_walk_is_the_partition_point() {
+        let g = HeightGrid::new(Spacing::Log, 1e-4, 1.0, 7).unwrap();
+        let e = g.edges();
+        let mut heights = vec![-1.0, 0.0, 5e-5, 2.0];
+        for (k, v) in e.iter().enumerate() {
+            heights.push(*v);
+            if k + 1 < e.len() {
+                heights.push(0.5 * (v + e[k + 1]));
+            }
+        }
+        for z in heights {
+            let expect = e.partition_point(|&v| v < z);
+            for from in 0..e.len() + 3 {
+                assert_eq!(edges_below(e, z, from), expect, "z {z}, from {from}");
+            }
+        }
+    }
 
     #[test]
     fn grids() {
