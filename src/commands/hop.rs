@@ -55,6 +55,9 @@ pub struct HopArgs {
 /// Largest `--points-per-step`: a Dormand-Prince step's dense output is a
 /// quartic, resolved far beyond any plot by 1000 points.
 pub const MAX_POINTS_PER_STEP: usize = 1000;
+/// Largest `--speed` \[m/s\]: lift-off speeds of saltation are a few m/s
+/// on Earth and tens on Mars; 1000 m/s is beyond any splash.
+pub const MAX_LIFTOFF_SPEED: f64 = 1000.0;
 /// Largest `--ensemble` (the hops are kept in memory; 10^8 hops is ~10 GB).
 pub const MAX_ENSEMBLE: usize = 100_000_000;
 
@@ -66,8 +69,13 @@ impl HopArgs {
         tc: &trajectory::TrajectoryConfig,
     ) -> Result<(), aeolian_core::ConfigError> {
         use aeolian_core::validate;
-        validate::non_negative("--u-star", self.u_star)?;
-        validate::positive("--speed", self.speed)?;
+        validate::closed(
+            "--u-star",
+            self.u_star,
+            0.0,
+            aeolian_core::physics::U_STAR_MAX,
+        )?;
+        validate::left_open("--speed", self.speed, 0.0, MAX_LIFTOFF_SPEED)?;
         validate::open("--angle", self.angle, 0.0, 180.0)?;
         if !self.spin.is_finite() {
             return Err(aeolian_core::ConfigError::new(

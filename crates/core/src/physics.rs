@@ -16,6 +16,31 @@ pub const ADDED_MASS_COEFFICIENT: f64 = 0.5;
 /// Moment of inertia of a solid sphere in units of `m D^2`: `I = m D^2 / 10`.
 pub const SPHERE_INERTIA_FACTOR: f64 = 0.1;
 
+/// Allowed range of `physics.fluid_density` \[kg/m^3\]: from the thinnest
+/// atmosphere over a sand-covered surface in the planetary literature,
+/// Pluto's nitrogen at about 1 Pa (`rho_f ~ 6e-5`; Telfer et al. 2018,
+/// Science 360, 992), through Mars (`~0.02`), Earth (1.2), Titan (5.4) and
+/// Venus (65), to liquids (water 1000, dense brines and oils below 2000).
+pub const FLUID_DENSITY_RANGE: (f64, f64) = (1e-5, 2e3);
+/// Allowed range of `physics.grain_density` \[kg/m^3\]: from snow and
+/// organic sands (ice 917, Titan's organics ~1000; with a margin for porous
+/// grains) to the densest placer minerals (native gold 19,300).
+pub const GRAIN_DENSITY_RANGE: (f64, f64) = (1e2, 2.5e4);
+/// Allowed range of `physics.viscosity` (kinematic) \[m^2/s\]: from dense
+/// fluids (Venus' CO2 ~ 5e-7, water 1e-6) to the rarefied gas of Pluto
+/// (`mu ~ 5e-6 Pa s` over `rho_f ~ 6e-5`: ~0.1), with a decade's margin each side.
+pub const VISCOSITY_RANGE: (f64, f64) = (1e-8, 1.0);
+/// Allowed range of `physics.gravity` \[m/s^2\]: from the surface of a comet
+/// nucleus (67P: ~2e-4; wind-driven transport there is discussed by Jia et
+/// al. 2017, PNAS 114, 2509) to beyond Jupiter's 24.8.
+pub const GRAVITY_RANGE: (f64, f64) = (1e-4, 1e2);
+
+/// Largest friction velocity `u*` accepted anywhere \[m/s\] (`steady.u_stars`,
+/// `aeolian hop --u-star`): two orders of magnitude above terrestrial and
+/// Martian dust storms (`u* ~ 1-3 m/s`), beyond which the log-law wind over a
+/// grain bed is no longer a model of anything.
+pub const U_STAR_MAX: f64 = 100.0;
+
 /// Physical inputs (MODEL.md §0), section `[physics]` of a config.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -51,8 +76,17 @@ impl Physics {
     /// Check every field; the error names the field (`physics.<name>`).
     pub fn validate(&self) -> Valid {
         validate::closed("physics.diameter", self.diameter, 1e-6, 1e-1)?;
-        validate::positive("physics.grain_density", self.grain_density)?;
-        validate::positive("physics.fluid_density", self.fluid_density)?;
+        let range = |field: &str, v: f64, (lo, hi): (f64, f64)| validate::closed(field, v, lo, hi);
+        range(
+            "physics.grain_density",
+            self.grain_density,
+            GRAIN_DENSITY_RANGE,
+        )?;
+        range(
+            "physics.fluid_density",
+            self.fluid_density,
+            FLUID_DENSITY_RANGE,
+        )?;
         if self.grain_density <= self.fluid_density {
             return Err(crate::ConfigError::new(
                 "physics.grain_density",
@@ -63,8 +97,8 @@ impl Physics {
                 ),
             ));
         }
-        validate::positive("physics.viscosity", self.viscosity)?;
-        validate::positive("physics.gravity", self.gravity)?;
+        range("physics.viscosity", self.viscosity, VISCOSITY_RANGE)?;
+        range("physics.gravity", self.gravity, GRAVITY_RANGE)?;
         validate::closed("physics.von_karman", self.von_karman, 0.1, 1.0)?;
         Ok(())
     }
@@ -158,9 +192,65 @@ mod tests {
         };
         assert!(p.validate().unwrap_err().field == "physics.diameter");
         let p = Physics {
-            fluid_density: 3000.0,
+            grain_density: 1200.0,
+            fluid_density: 1500.0,
             ..Physics::default()
         };
         assert!(p.validate().unwrap_err().field == "physics.grain_density");
+    }
+
+    /// The planetary cases of the literature load; values beyond the
+    /// ranges are refused naming the field and the range, before a run
+    /// (a viscosity of 1e300 m^2/s used to end in a step-size underflow of
+    /// the trajectory integrator, without the field's name).
+    #[test]
+    fn planetary_physics_loads_and_the_ranges_are_enforced() {
+        let mars = Physics {
+            fluid_density: 0.02,
+            viscosity: 6e-4,
+            gravity: 3.71,
+            ..Physics::default()
+        };
+        let titan = Physics {
+            grain_density: 1000.0,
+            fluid_density: 5.4,
+            viscosity: 1.3e-6,
+            gravity: 1.35,
+            ..Physics::default()
+        };
+        let venus = Physics {
+            fluid_density: 65.0,
+            viscosity: 5e-7,
+            gravity: 8.87,
+            ..Physics::default()
+        };
+        let pluto = Physics {
+            grain_density: 1000.0,
+            fluid_density: 6e-5,
+            viscosity: 0.08,
+            gravity: 0.62,
+            ..Physics::default()
+        };
+        for p in [mars, titan, venus, pluto] {
+            p.validate().unwrap();
+        }
+        let with = |set: fn(&mut Physics)| {
+            let mut p = Physics::default();
+            set(&mut p);
+            p
+        };
+        let cases: [(&str, fn(&mut Physics)); 6] = [
+            ("physics.viscosity", |p| p.viscosity = 1e300),
+            ("physics.viscosity", |p| p.viscosity = 1e-9),
+            ("physics.gravity", |p| p.gravity = 1e3),
+            ("physics.gravity", |p| p.gravity = 1e-5),
+            ("physics.fluid_density", |p| p.fluid_density = 1e-6),
+            ("physics.grain_density", |p| p.grain_density = 3e4),
+        ];
+        for (field, set) in cases {
+            let e = with(set).validate().unwrap_err();
+            assert_eq!(e.field, field);
+            assert!(format!("{e}").contains('['), "{e}");
+        }
     }
 }

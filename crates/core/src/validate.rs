@@ -32,12 +32,24 @@ impl ConfigError {
 /// Result of a validation.
 pub type Valid = Result<(), ConfigError>;
 
+/// A number as an error message shows it: plain decimals between 1e-4 and
+/// 1e15 in magnitude (`0.25`, `-1`, `40000`), scientific notation outside
+/// (`1e300`, `1e-9`), where `Display` would print hundreds of digits.
+pub fn number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// `v` finite and `> 0`.
 pub fn positive(field: &str, v: f64) -> Valid {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(ConfigError::new(field, v, "finite and > 0"))
+        Err(ConfigError::new(field, number(v), "finite and > 0"))
     }
 }
 
@@ -46,7 +58,7 @@ pub fn non_negative(field: &str, v: f64) -> Valid {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(ConfigError::new(field, v, "finite and >= 0"))
+        Err(ConfigError::new(field, number(v), "finite and >= 0"))
     }
 }
 
@@ -55,7 +67,11 @@ pub fn closed(field: &str, v: f64, lo: f64, hi: f64) -> Valid {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
-        Err(ConfigError::new(field, v, format!("[{lo}, {hi}]")))
+        Err(ConfigError::new(
+            field,
+            number(v),
+            format!("[{}, {}]", number(lo), number(hi)),
+        ))
     }
 }
 
@@ -64,7 +80,11 @@ pub fn left_open(field: &str, v: f64, lo: f64, hi: f64) -> Valid {
     if v.is_finite() && v > lo && v <= hi {
         Ok(())
     } else {
-        Err(ConfigError::new(field, v, format!("({lo}, {hi}]")))
+        Err(ConfigError::new(
+            field,
+            number(v),
+            format!("({}, {}]", number(lo), number(hi)),
+        ))
     }
 }
 
@@ -73,7 +93,11 @@ pub fn open(field: &str, v: f64, lo: f64, hi: f64) -> Valid {
     if v.is_finite() && v > lo && v < hi {
         Ok(())
     } else {
-        Err(ConfigError::new(field, v, format!("({lo}, {hi})")))
+        Err(ConfigError::new(
+            field,
+            number(v),
+            format!("({}, {})", number(lo), number(hi)),
+        ))
     }
 }
 
@@ -100,7 +124,7 @@ pub fn axis(field: &str, values: &[f64], lo: f64, hi: f64) -> Valid {
         if i > 0 && v <= values[i - 1] {
             return Err(ConfigError::new(
                 format!("{field}[{i}]"),
-                v,
+                number(v),
                 "strictly increasing values",
             ));
         }
@@ -111,6 +135,27 @@ pub fn axis(field: &str, values: &[f64], lo: f64, hi: f64) -> Valid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Huge and tiny numbers are shown in scientific notation, the others
+    /// as plain decimals (the value and the range of an error message).
+    #[test]
+    fn numbers_in_messages_stay_short() {
+        assert_eq!(number(0.25), "0.25");
+        assert_eq!(number(-1.0), "-1");
+        assert_eq!(number(40000.0), "40000");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(1e300), "1e300");
+        assert_eq!(number(1e-6), "1e-6");
+        assert_eq!(number(-2.5e-9), "-2.5e-9");
+        assert_eq!(number(f64::NAN), "NaN");
+        let msg = closed("physics.viscosity", 1e300, 1e-8, 1.0)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("1e300") && msg.contains("[1e-8, 1]") && msg.len() < 120,
+            "{msg}"
+        );
+    }
 
     #[test]
     fn errors_name_field_value_and_range() {

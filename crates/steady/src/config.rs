@@ -291,7 +291,12 @@ impl SteadyConfig {
             ));
         }
         validate::positive("steady.threshold_tolerance", self.threshold_tolerance)?;
-        validate::axis("steady.u_stars", &self.u_stars, 0.0, 100.0)?;
+        validate::axis(
+            "steady.u_stars",
+            &self.u_stars,
+            0.0,
+            aeolian_core::physics::U_STAR_MAX,
+        )?;
         validate::count("steady.splash_replicas", self.splash_replicas, 0, 1000)?;
         validate::count("steady.table_impacts", self.table_impacts, 0, 1_000_000)?;
         validate::open("steady.reptation_height", self.reptation_height, 0.0, 1e6)?;
