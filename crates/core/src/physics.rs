@@ -18,7 +18,7 @@ pub const SPHERE_INERTIA_FACTOR: f64 = 0.1;
 
 /// Allowed range of `physics.fluid_density` \[kg/m^3\]: from the thinnest
 /// atmosphere over a sand-covered surface in the planetary literature,
-/// Pluto's nitrogen at about 1 Pa (`rho_f ~ 6e-5`; Telfer et al. 2018,
+/// Pluto's nitrogen at about 1 Pa and 40 K (`rho_f ~ 8e-5`; Telfer et al. 2018,
 /// Science 360, 992), through Mars (`~0.02`), Earth (1.2), Titan (5.4) and
 /// Venus (65), to liquids (water 1000, dense brines and oils below 2000).
 pub const FLUID_DENSITY_RANGE: (f64, f64) = (1e-5, 2e3);
@@ -28,12 +28,13 @@ pub const FLUID_DENSITY_RANGE: (f64, f64) = (1e-5, 2e3);
 pub const GRAIN_DENSITY_RANGE: (f64, f64) = (1e2, 2.5e4);
 /// Allowed range of `physics.viscosity` (kinematic) \[m^2/s\]: from dense
 /// fluids (Venus' CO2 ~ 5e-7, water 1e-6) to the rarefied gas of Pluto
-/// (`mu ~ 5e-6 Pa s` over `rho_f ~ 6e-5`: ~0.1), with a decade's margin each side.
+/// (`mu ~ 4e-6 Pa s` over `rho_f ~ 8e-5`: ~0.05), with a decade's margin each side.
 pub const VISCOSITY_RANGE: (f64, f64) = (1e-8, 1.0);
 /// Allowed range of `physics.gravity` \[m/s^2\]: from the surface of a comet
-/// nucleus (67P: ~2e-4; wind-driven transport there is discussed by Jia et
-/// al. 2017, PNAS 114, 2509) to beyond Jupiter's 24.8.
-pub const GRAVITY_RANGE: (f64, f64) = (1e-4, 1e2);
+/// nucleus (67P: 1e-4 to 2e-4; wind-driven transport there is discussed by
+/// Jia et al. 2017, PNAS 114, 2509) with a decade's margin, to beyond
+/// Jupiter's 24.8.
+pub const GRAVITY_RANGE: (f64, f64) = (1e-5, 1e2);
 
 /// Largest friction velocity `u*` accepted anywhere \[m/s\] (`steady.u_stars`,
 /// `aeolian hop --u-star`): two orders of magnitude above terrestrial and
@@ -243,7 +244,7 @@ mod tests {
             ("physics.viscosity", |p| p.viscosity = 1e300),
             ("physics.viscosity", |p| p.viscosity = 1e-9),
             ("physics.gravity", |p| p.gravity = 1e3),
-            ("physics.gravity", |p| p.gravity = 1e-5),
+            ("physics.gravity", |p| p.gravity = 1e-6),
             ("physics.fluid_density", |p| p.fluid_density = 1e-6),
             ("physics.grain_density", |p| p.grain_density = 3e4),
         ];
