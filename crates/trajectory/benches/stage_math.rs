@@ -1,0 +1,69 @@
+//! The transcendental chain of one Runge-Kutta stage of a hop, four hops at
+//! a time: the log-law wind `u = (u*/kappa) ln(z/z0)`, then the rearranged
+//! Cheng (1997) drag `(K + |w|^(2/3))^(3/2)` with `|w|^(2/3) = exp(ln(|w|^2)/3)`
+//! (`drag::GrainDrag::per_mass`). Four independent chains in scalar `f64`
+//! with the platform's `ln`/`exp` against one `wide::f64x4` chain (portable
+//! SIMD, the build's target features: SSE2 on the default x86-64 target).
+//! Each iteration feeds its result into the next, as the stages of a step
+//! do, so the figure is the chain's latency-and-throughput cost, per four
+//! lanes. `cargo bench -p trajectory --bench stage_math`; docs/performance.md
+//! reads it (the case for flying four hops per thread in SIMD lanes).
+
+use std::hint::black_box;
+
+use aeolian_core::Physics;
+use criterion::{Criterion, criterion_group, criterion_main};
+use trajectory::drag::{Drag, GrainDrag};
+use trajectory::wind::log_law;
+use wide::f64x4;
+
+/// Iterations per benchmark sample.
+const ITERATIONS: usize = 1000;
+/// Lift-off heights of the four lanes [m] (log layer) and the relaxation
+/// factor of the feedback (any contraction: it only chains the iterations).
+const HEIGHTS: [f64; 4] = [1e-4, 2e-4, 5e-4, 1e-3];
+const RELAX: f64 = 0.999;
+
+fn bench(c: &mut Criterion) {
+    let p = Physics::default();
+    let (u_star, kappa, z0) = (0.4, p.von_karman, p.diameter / 30.0);
+    let drag = GrainDrag::new(&p, Drag::Cheng1997);
+    // the constants of GrainDrag, for the SIMD replica of its Cheng branch
+    let re_per_speed = p.diameter / p.viscosity;
+    let cheng_k = (32.0 / re_per_speed).powf(2.0 / 3.0);
+    let k = 0.75 * p.fluid_density / (p.grain_density * p.diameter);
+    let mut g = c.benchmark_group("stage chain x 4 lanes");
+    g.bench_function("scalar f64, platform ln/exp", |b| {
+        b.iter(|| {
+            let mut v = [0.8; 4];
+            for _ in 0..ITERATIONS {
+                for (l, vl) in v.iter_mut().enumerate() {
+                    let w = [log_law(u_star, kappa, z0, black_box(HEIGHTS[l])) - *vl, -0.3];
+                    let a = drag.per_mass(w);
+                    *vl = *vl * RELAX + a[0] * 1e-4;
+                }
+            }
+            v
+        })
+    });
+    g.bench_function("wide::f64x4", |b| {
+        let (us, zi) = (f64x4::splat(u_star / kappa), f64x4::splat(z0.recip()));
+        b.iter(|| {
+            let mut v = f64x4::splat(0.8);
+            let z = f64x4::from(black_box(HEIGHTS));
+            for _ in 0..ITERATIONS {
+                let wx = us * (z * zi).ln() - v;
+                let wz = f64x4::splat(-0.3);
+                let s = wx * wx + wz * wz;
+                let bb = f64x4::splat(cheng_k) + (s.ln() * f64x4::splat(1.0 / 3.0)).exp();
+                let ax = f64x4::splat(k) * bb * bb.sqrt() * wx;
+                v = v * f64x4::splat(RELAX) + ax * f64x4::splat(1e-4);
+            }
+            v
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
