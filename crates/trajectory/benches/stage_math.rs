@@ -23,6 +23,10 @@ const ITERATIONS: usize = 1000;
 /// factor of the feedback (any contraction: it only chains the iterations).
 const HEIGHTS: [f64; 4] = [1e-4, 2e-4, 5e-4, 1e-3];
 const RELAX: f64 = 0.999;
+/// Growth of the heights per iteration: each iteration takes the logarithm
+/// of a new height, as a stage does (a loop-invariant height would let the
+/// compiler hoist the wind's `ln` out of the loop).
+const CLIMB: f64 = 1.0001;
 
 fn bench(c: &mut Criterion) {
     let p = Physics::default();
@@ -53,7 +57,7 @@ fn bench(c: &mut Criterion) {
         let (us, zi) = (f64x4::splat(u_star / kappa), f64x4::splat(z0.recip()));
         b.iter(|| {
             let mut v = f64x4::splat(0.8);
-            let z = f64x4::from(black_box(HEIGHTS));
+            let mut z = f64x4::from(black_box(HEIGHTS));
             for _ in 0..ITERATIONS {
                 let wx = us * (z * zi).ln() - v;
                 let wz = f64x4::splat(-0.3);
@@ -61,6 +65,7 @@ fn bench(c: &mut Criterion) {
                 let bb = f64x4::splat(cheng_k) + (s.ln() * f64x4::splat(1.0 / 3.0)).exp();
                 let ax = f64x4::splat(k) * bb * bb.sqrt() * wx;
                 v = v * f64x4::splat(RELAX) + ax * f64x4::splat(1e-4);
+                z *= f64x4::splat(CLIMB);
             }
             v
         })
