@@ -226,7 +226,7 @@ pub fn fly_with<W: WindProfile + ?Sized>(
             cfg.rtol,
             cfg.atol,
         );
-        if let Some(hop) = flight.advance(&step, &mut opts)? {
+        if let Some(hop) = flight.advance(step, &mut opts)? {
             return Ok(hop);
         }
     }
@@ -399,7 +399,7 @@ impl<'a, W: WindProfile + ?Sized> Flight<'a, W> {
     /// the trace of its part of the hop; `Some(hop)` once it lands.
     pub(crate) fn advance(
         &mut self,
-        step: &rk::Step,
+        step: rk::Step,
         opts: &mut FlyOptions<'_, '_>,
     ) -> Result<Option<Hop>, TrajectoryError> {
         let (rtol, atol) = (self.cfg.rtol, self.cfg.atol);
@@ -425,7 +425,7 @@ impl<'a, W: WindProfile + ?Sized> Flight<'a, W> {
         let apex_here = rising && step.k[6][1] <= 0.0;
         let needs_dense = landed || apex_here || opts.profile.is_some() || opts.trace.is_some();
         if needs_dense {
-            let d = Dense::new(step);
+            let d = Dense::new(&step);
             let end = if landed {
                 if step.y0[1] == 0.0 {
                     d.root_after_zero_start(1)
@@ -446,11 +446,11 @@ impl<'a, W: WindProfile + ?Sized> Flight<'a, W> {
             if let Some(ta) = apex {
                 self.height = self
                     .height
-                    .max(refined_apex(&mut rhs, step, ta, rtol, atol));
+                    .max(refined_apex(&mut rhs, &step, ta, rtol, atol));
             }
             // the landing state: a 5th-order sub-step from the step start to the
             // dense-output root, then one Newton correction onto z = 0
-            let landing = landed.then(|| refined_landing(&mut rhs, step, end, rtol, atol));
+            let landing = landed.then(|| refined_landing(&mut rhs, &step, end, rtol, atol));
             if let Some(p) = opts.profile.as_deref_mut() {
                 match apex {
                     Some(ta) => {
@@ -650,7 +650,7 @@ pub(crate) fn fly_lanes<'g, W: WindProfile + ?Sized>(
                 profile: tally,
                 ..Default::default()
             };
-            match s.flight.advance(&step, &mut opts) {
+            match s.flight.advance(step, &mut opts) {
                 Ok(None) => {}
                 Ok(Some(hop)) => {
                     results[s.job] = Some(Ok(hop));
