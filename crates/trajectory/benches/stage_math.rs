@@ -42,10 +42,7 @@ fn bench(c: &mut Criterion) {
             let mut v = [0.8; 4];
             for _ in 0..ITERATIONS {
                 for (l, vl) in v.iter_mut().enumerate() {
-                    let w = [
-                        log_law(u_star, kappa, z0, black_box(HEIGHTS[l])) - *vl,
-                        -0.3,
-                    ];
+                    let w = [log_law(u_star, kappa, z0, black_box(HEIGHTS[l])) - *vl, -0.3];
                     let a = drag.per_mass(w);
                     *vl = *vl * RELAX + a[0] * 1e-4;
                 }

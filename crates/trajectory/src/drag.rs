@@ -9,8 +9,6 @@ use serde::{Deserialize, Serialize};
 
 use aeolian_core::Physics;
 
-use crate::lanes::{L, LANES};
-
 /// Cheng (1997)'s fitted Stokes-regime constant, `32` in `(32/Re)^(2/3)`.
 pub const CHENG_STOKES_CONSTANT: f64 = 32.0;
 /// Cheng (1997)'s high-Re drag coefficient of natural sand, `1` (the `+ 1`).
@@ -206,34 +204,6 @@ impl GrainDrag {
     }
 }
 
-impl GrainDrag {
-    /// [`GrainDrag::per_mass`] of four relative velocities, one per lane
-    /// (`crate::lanes`): the Cheng law in `f64x4` arithmetic, the others
-    /// lane by lane. Zero where `w = 0`.
-    #[inline]
-    pub fn per_mass_lanes(&self, w: [L; 2]) -> [L; 2] {
-        let s = w[0] * w[0] + w[1] * w[1];
-        let cd_speed = if let Drag::Cheng1997 = self.law {
-            let b = L::splat(self.cheng_k)
-                + L::splat(CHENG_NEWTON_COEFFICIENT) * (s.ln() * L::splat(1.0 / 3.0)).exp();
-            b * b.sqrt()
-        } else {
-            let (sa, mut out) = (s.to_array(), [0.0; LANES]);
-            for (o, s) in out.iter_mut().zip(sa) {
-                if s != 0.0 {
-                    let speed = s.sqrt();
-                    *o = self.law.coefficient(speed * self.re_per_speed) * speed;
-                }
-            }
-            L::from(out)
-        };
-        let c = s
-            .simd_gt(L::ZERO)
-            .select(L::splat(self.k) * cd_speed, L::ZERO);
-        [c * w[0], c * w[1]]
-    }
-}
-
 /// `(pi/8) D^2 / m = (pi/8) D^2 / (rho_p pi D^3 / 6) = 3 / (4 rho_p D)`: the `3/4`.
 pub const DRAG_PREFACTOR: f64 = 0.75;
 
@@ -266,44 +236,6 @@ pub fn terminal_velocity(physics: &Physics, law: &Drag) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The four-lane drag is the scalar drag of each lane, to the last few
-    /// bits (`wide`'s `ln`/`exp` against the platform's), and exactly zero
-    /// where the relative velocity is, for every law.
-    #[test]
-    fn lane_drag_is_the_scalar_drag_of_each_lane() {
-        let p = Physics::default();
-        for law in [
-            Drag::Cheng1997,
-            Drag::Constant(0.4),
-            Drag::JimenezMadsen2003,
-            Drag::SchillerNaumann1933,
-            Drag::Stokes,
-        ] {
-            let g = GrainDrag::new(&p, law);
-            let mut worst: f64 = 0.0;
-            for k in 0..200 {
-                let r = 1e-4 * 1.07f64.powi(k);
-                let w: [[f64; 2]; LANES] = std::array::from_fn(|l| {
-                    let a = 0.7 * (k as usize * LANES + l) as f64;
-                    [r * a.cos(), r * a.sin()]
-                });
-                let wl = [L::from(w.map(|v| v[0])), L::from(w.map(|v| v[1]))];
-                let a = g.per_mass_lanes(wl);
-                for (l, wv) in w.iter().enumerate() {
-                    let s = g.per_mass(*wv);
-                    for i in 0..2 {
-                        let d = (a[i].to_array()[l] - s[i]).abs();
-                        worst = worst.max(d / s[0].hypot(s[1]));
-                    }
-                }
-            }
-            assert!(worst < 1e-14, "{law:?}: {worst:e}");
-            let zero = g.per_mass_lanes([L::ZERO, L::ZERO]);
-            assert_eq!(zero[0].to_array(), [0.0; LANES], "{law:?}");
-            assert_eq!(zero[1].to_array(), [0.0; LANES], "{law:?}");
-        }
-    }
 
     #[test]
     fn laws_have_their_limits() {

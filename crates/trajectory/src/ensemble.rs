@@ -15,8 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::TrajectoryConfig;
 use crate::error::{TrajectoryError, check_finite, check_non_negative};
-use crate::flight::{Hop, LaneJob, fly_lanes, liftoff_velocity};
-use crate::lanes::LANES;
+use crate::flight::{FlyOptions, Hop, fly_with, liftoff_velocity};
 use crate::profile::{ProfileTally, Profiles};
 use crate::turbulence::{TURBULENCE_STREAM, TurbulenceModel};
 use crate::wind::WindProfile;
@@ -164,42 +163,25 @@ fn fly_all<W: WindProfile + ?Sized>(
         .par_chunks(ENSEMBLE_CHUNK)
         .enumerate()
         .map(|(c, chunk)| {
-            let jobs = chunk
-                .iter()
-                .enumerate()
-                .map(|(j, s)| {
-                    let index = c * ENSEMBLE_CHUNK + j;
-                    LaneJob {
-                        liftoff: s.velocity,
-                        spin: s.spin,
-                        weight: liftoff_rate * s.weight / total_weight,
-                        noise: turbulent.then(|| {
-                            aeolian_core::rng::stream(seed, &[TURBULENCE_STREAM, index as u64])
-                        }),
-                    }
-                })
-                .collect();
-            // one tally per lane, added in lane order: the sums depend on
-            // the chunk's samples only, not on the threads
-            let mut lane_tallies: [ProfileTally<'_>; LANES] =
-                std::array::from_fn(|_| ProfileTally::new(&grid));
-            let flown = fly_lanes(
-                physics,
-                cfg,
-                wind,
-                jobs,
-                profiles.then_some(&mut lane_tallies),
-            );
-            let mut hops = Vec::with_capacity(chunk.len());
-            for (j, hop) in flown.into_iter().enumerate() {
-                hops.push(hop.map_err(|e| TrajectoryError::Sample {
-                    index: c * ENSEMBLE_CHUNK + j,
-                    source: Box::new(e),
-                })?);
-            }
             let mut tally = ProfileTally::new(&grid);
-            for t in &lane_tallies {
-                tally.add(t);
+            let mut hops = Vec::with_capacity(chunk.len());
+            for (j, s) in chunk.iter().enumerate() {
+                let index = c * ENSEMBLE_CHUNK + j;
+                tally.weight = liftoff_rate * s.weight / total_weight;
+                let mut rng = turbulent
+                    .then(|| aeolian_core::rng::stream(seed, &[TURBULENCE_STREAM, index as u64]));
+                let opts = FlyOptions {
+                    noise: rng.as_mut(),
+                    profile: profiles.then_some(&mut tally),
+                    ..Default::default()
+                };
+                let hop = fly_with(physics, cfg, wind, s.velocity, s.spin, opts).map_err(|e| {
+                    TrajectoryError::Sample {
+                        index,
+                        source: Box::new(e),
+                    }
+                })?;
+                hops.push(hop);
             }
             Ok((hops, tally))
         })

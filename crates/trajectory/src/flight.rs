@@ -42,7 +42,6 @@ use serde::{Deserialize, Serialize};
 use crate::config::TrajectoryConfig;
 use crate::drag::{DRAG_PREFACTOR, Drag, GrainDrag};
 use crate::error::{TrajectoryError, check_finite};
-use crate::lanes::{self, L, Lanes};
 use crate::profile::ProfileTally;
 use crate::rk::{self, Dense, Vector};
 use crate::turbulence::{self, TurbulenceModel};
@@ -152,34 +151,21 @@ pub(crate) struct Motion<'w, W: WindProfile + ?Sized> {
     /// `g'` \[m/s^2\].
     gravity: f64,
     /// `(3/4)(rho_f/rho_p) omega` \[1/s\], 0 without Magnus lift.
-    pub(crate) magnus: f64,
+    magnus: f64,
     /// Turbulent fluctuation `[u', w']` \[m/s\] of the current eddy.
-    pub(crate) eddy: [f64; 2],
+    eddy: [f64; 2],
 }
 
 impl<W: WindProfile + ?Sized> Motion<'_, W> {
-    /// The right-hand side of one hop: [`Motion::rhs_lanes`] with the hop
-    /// in every lane, so that a hop flown alone and one flown beside three
-    /// others get the same bits.
     #[inline]
     pub(crate) fn rhs(&self, y: &Vector) -> Vector {
-        let eddy = [L::splat(self.eddy[0]), L::splat(self.eddy[1])];
-        lanes::lane(
-            &self.rhs_lanes(&lanes::splat(y), eddy, L::splat(self.magnus)),
-            0,
-        )
-    }
-
-    /// The right-hand side of four hops, one per lane, with their eddies
-    /// `[u', w']` and Magnus factors (the wind, the drag law and the grain
-    /// are this motion's, shared by the four).
-    #[inline]
-    pub(crate) fn rhs_lanes(&self, y: &Lanes, eddy: [L; 2], magnus: L) -> Lanes {
-        let w = [self.wind.speed_lanes(y[1]) + eddy[0] - y[2], eddy[1] - y[3]];
-        let a = self.drag.per_mass_lanes(w);
-        let inv = L::splat(self.inv_inertia);
-        let ax = (a[0] - magnus * w[1]) * inv;
-        let az = (a[1] + magnus * w[0] - L::splat(self.gravity)) * inv;
+        let w = [
+            self.wind.speed(y[1]) + self.eddy[0] - y[2],
+            self.eddy[1] - y[3],
+        ];
+        let a = self.drag.per_mass(w);
+        let ax = (a[0] - self.magnus * w[1]) * self.inv_inertia;
+        let az = (a[1] + self.magnus * w[0] - self.gravity) * self.inv_inertia;
         [y[2], y[3], ax, az, a[0], a[1]]
     }
 }
@@ -522,148 +508,6 @@ impl<'a, W: WindProfile + ?Sized> Flight<'a, W> {
         self.h = h_next;
         Ok(None)
     }
-}
-
-/// One hop for [`fly_lanes`]: its lift-off velocity \[m/s\] and spin
-/// \[rad/s\], its weight in the profile tally, and its random stream of
-/// turbulent fluctuations (required with `trajectory.turbulence`).
-pub(crate) struct LaneJob {
-    pub liftoff: [f64; 2],
-    pub spin: f64,
-    pub weight: f64,
-    pub noise: Option<Pcg64>,
-}
-
-/// A hop in a lane: its job's index and its flight.
-struct Slot<'a, W: WindProfile + ?Sized> {
-    job: usize,
-    flight: Flight<'a, W>,
-    noise: Option<Pcg64>,
-    weight: f64,
-}
-
-/// Fly `jobs` four at a time in SIMD lanes ([`crate::lanes`]): each lane
-/// flies one hop, and takes the next job when its hop lands. Every attempt
-/// steps the four lanes' hops together ([`rk::attempt_lanes`]); the rest of
-/// a hop's logic ([`Flight::propose`], [`Flight::advance`]) runs lane by
-/// lane. A hop's bits are those of [`fly_with`] on the same job (tested),
-/// whatever its lane and its neighbours. With `tallies`, lane `l`'s hops
-/// are tallied into `tallies[l]`, each with its job's weight. Returns each
-/// job's hop or error, in job order.
-pub(crate) fn fly_lanes<'g, W: WindProfile + ?Sized>(
-    physics: &Physics,
-    cfg: &TrajectoryConfig,
-    wind: &W,
-    jobs: Vec<LaneJob>,
-    mut tallies: Option<&mut [ProfileTally<'g>; lanes::LANES]>,
-) -> Vec<Result<Hop, TrajectoryError>> {
-    const N_L: usize = lanes::LANES;
-    let n = jobs.len();
-    let mut results: Vec<Option<Result<Hop, TrajectoryError>>> = (0..n).map(|_| None).collect();
-    let mut jobs = jobs.into_iter().enumerate();
-    let mut slots: [Option<Slot<'_, W>>; N_L] = std::array::from_fn(|_| None);
-    let (rtol, atol) = (cfg.rtol, cfg.atol);
-    loop {
-        // every idle lane takes the next job
-        for (l, slot) in slots.iter_mut().enumerate() {
-            while slot.is_none() {
-                let Some((j, mut job)) = jobs.next() else {
-                    break;
-                };
-                let tally = tallies.as_deref_mut().map(|t| {
-                    t[l].weight = job.weight;
-                    &mut t[l]
-                });
-                let mut opts = FlyOptions {
-                    noise: job.noise.as_mut(),
-                    profile: tally,
-                    ..Default::default()
-                };
-                match Flight::new(physics, cfg, wind, job.liftoff, job.spin, &mut opts) {
-                    Ok(flight) => {
-                        *slot = Some(Slot {
-                            job: j,
-                            flight,
-                            noise: job.noise,
-                            weight: job.weight,
-                        })
-                    }
-                    Err(e) => results[j] = Some(Err(e)),
-                }
-            }
-        }
-        // the step each hop tries next
-        let mut h = [0.0; N_L];
-        for (l, slot) in slots.iter_mut().enumerate() {
-            if let Some(s) = slot {
-                match s.flight.propose() {
-                    Ok(v) => h[l] = v,
-                    Err(e) => {
-                        results[s.job] = Some(Err(e));
-                        *slot = None;
-                    }
-                }
-            }
-        }
-        let Some(first) = slots.iter().position(Option::is_some) else {
-            if results.iter().all(Option::is_some) {
-                break;
-            }
-            continue;
-        };
-        // idle lanes repeat the first busy lane (their results are dropped)
-        let pick = |l: usize| if slots[l].is_some() { l } else { first };
-        let flight = |l: usize| &slots[pick(l)].as_ref().unwrap().flight;
-        let y0 = lanes::gather(&std::array::from_fn(|l| flight(l).y));
-        let k1 = lanes::gather(&std::array::from_fn(|l| flight(l).k1));
-        let hl = L::from(std::array::from_fn(|l| h[pick(l)]));
-        let eddy = [
-            L::from(std::array::from_fn(|l| flight(l).motion.eddy[0])),
-            L::from(std::array::from_fn(|l| flight(l).motion.eddy[1])),
-        ];
-        let magnus = L::from(std::array::from_fn(|l| flight(l).motion.magnus));
-        let motion = &flight(first).motion;
-        let (y1, k, err) = rk::attempt_lanes(
-            &mut |y: &Lanes| motion.rhs_lanes(y, eddy, magnus),
-            &y0,
-            &k1,
-            hl,
-            rtol,
-            atol,
-        );
-        let err = err.to_array();
-        for (l, slot) in slots.iter_mut().enumerate() {
-            let Some(s) = slot else { continue };
-            let step = rk::Step {
-                h: h[l],
-                y0: lanes::lane(&y0, l),
-                y1: lanes::lane(&y1, l),
-                k: std::array::from_fn(|i| lanes::lane(&k[i], l)),
-                err: err[l],
-            };
-            let tally = tallies.as_deref_mut().map(|t| {
-                t[l].weight = s.weight;
-                &mut t[l]
-            });
-            let mut opts = FlyOptions {
-                noise: s.noise.as_mut(),
-                profile: tally,
-                ..Default::default()
-            };
-            match s.flight.advance(step, &mut opts) {
-                Ok(None) => {}
-                Ok(Some(hop)) => {
-                    results[s.job] = Some(Ok(hop));
-                    *slot = None;
-                }
-                Err(e) => {
-                    results[s.job] = Some(Err(e));
-                    *slot = None;
-                }
-            }
-        }
-    }
-    results.into_iter().map(Option::unwrap).collect()
 }
 
 /// A step aimed at the kink height ends this factor beyond it (linear

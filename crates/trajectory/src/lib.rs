@@ -33,7 +33,6 @@ pub mod drag;
 pub mod ensemble;
 pub mod error;
 pub mod flight;
-pub mod lanes;
 pub mod profile;
 pub mod rk;
 pub mod turbulence;

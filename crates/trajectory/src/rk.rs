@@ -14,8 +14,6 @@ pub const N: usize = 6;
 /// A state or a derivative.
 pub type Vector = [f64; N];
 
-use crate::lanes::{L, Lanes};
-
 // Nodes c_i (1/5, 3/10, 4/5, 8/9, 1, 1) are not needed: the equation of
 // motion is autonomous.
 const A21: f64 = 1.0 / 5.0;
@@ -127,71 +125,6 @@ pub fn attempt(
         k: [*k1, k2, k3, k4, k5, k6, k7],
         err: (sum / N as f64).sqrt(),
     }
-}
-
-#[inline]
-fn axpy_lanes(y: &Lanes, h: L, terms: &[(f64, &Lanes)]) -> Lanes {
-    let mut out = *y;
-    for i in 0..N {
-        let mut s = L::ZERO;
-        for &(c, k) in terms {
-            s += L::splat(c) * k[i];
-        }
-        out[i] += h * s;
-    }
-    out
-}
-
-/// [`attempt`] for four states at once, one per lane, each with its own
-/// step `h`: the same operations lane by lane (a lane's result is the bits
-/// of [`attempt`] on that lane's state with the same right-hand side).
-/// Returns `y1`, the seven stages and the scaled error per lane.
-#[inline]
-pub fn attempt_lanes(
-    f: &mut impl FnMut(&Lanes) -> Lanes,
-    y0: &Lanes,
-    k1: &Lanes,
-    h: L,
-    rtol: f64,
-    atol: f64,
-) -> (Lanes, [Lanes; 7], L) {
-    let k2 = f(&axpy_lanes(y0, h, &[(A21, k1)]));
-    let k3 = f(&axpy_lanes(y0, h, &[(A31, k1), (A32, &k2)]));
-    let k4 = f(&axpy_lanes(y0, h, &[(A41, k1), (A42, &k2), (A43, &k3)]));
-    let k5 = f(&axpy_lanes(
-        y0,
-        h,
-        &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)],
-    ));
-    let k6 = f(&axpy_lanes(
-        y0,
-        h,
-        &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
-    ));
-    let y1 = axpy_lanes(
-        y0,
-        h,
-        &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
-    );
-    let k7 = f(&y1);
-    let mut sum = L::ZERO;
-    let c = |v: f64| L::splat(v);
-    for i in 0..N {
-        let e = h
-            * (c(E1) * k1[i]
-                + c(E3) * k3[i]
-                + c(E4) * k4[i]
-                + c(E5) * k5[i]
-                + c(E6) * k6[i]
-                + c(E7) * k7[i]);
-        let sc = c(atol) + c(rtol) * y0[i].abs().max(y1[i].abs());
-        sum += (e / sc) * (e / sc);
-    }
-    (
-        y1,
-        [*k1, k2, k3, k4, k5, k6, k7],
-        (sum / c(N as f64)).sqrt(),
-    )
 }
 
 /// Factor by which to multiply `h` after a step with scaled error `err`:

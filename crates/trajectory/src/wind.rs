@@ -10,7 +10,6 @@
 //! the bed starts in still air).
 
 use crate::error::{TrajectoryError, check_non_negative, check_positive};
-use crate::lanes::{L, LANES};
 
 /// `D / z0 = 30`: roughness length of a bed of grains of diameter `D`,
 /// `z0 = k_s / 30` with Nikuradse's sand roughness `k_s = D` (Bagnold 1941;
@@ -27,13 +26,6 @@ pub trait WindProfile: Sync {
     /// (then `trajectory.turbulence` cannot be used with it).
     fn friction_velocity(&self, _z: f64) -> Option<f64> {
         None
-    }
-
-    /// [`WindProfile::speed`] at four heights, one per lane
-    /// (`crate::lanes`); lane by lane unless a profile has a SIMD form.
-    #[inline]
-    fn speed_lanes(&self, z: L) -> L {
-        L::from(z.to_array().map(|z| self.speed(z)))
     }
 
     /// Height \[m\] below which the wind is zero and at which `u(z)` has a
@@ -81,11 +73,6 @@ impl WindProfile for LogLaw {
     #[inline]
     fn speed(&self, z: f64) -> f64 {
         log_law(self.u_star, self.kappa, self.z0, z)
-    }
-    #[inline]
-    fn speed_lanes(&self, z: L) -> L {
-        let u = L::splat(self.u_star / self.kappa) * (z * L::splat(self.z0.recip())).ln();
-        z.simd_gt(L::splat(self.z0)).select(u, L::ZERO)
     }
     fn friction_velocity(&self, _z: f64) -> Option<f64> {
         Some(self.u_star)
@@ -326,10 +313,13 @@ impl ModifiedWind {
     }
 }
 
-impl ModifiedWind {
-    /// [`WindProfile::speed`] at `z > z0` with `xi = ln z` given.
+impl WindProfile for ModifiedWind {
     #[inline]
-    fn speed_at_log(&self, xi: f64) -> f64 {
+    fn speed(&self, z: f64) -> f64 {
+        if z <= self.z0 {
+            return 0.0;
+        }
+        let xi = z.ln();
         let (k, s2) = self.locate(xi);
         let (s2a, a, dxi) = (self.s2[k], self.root[k], xi - self.xi[k]);
         let integral = if s2a >= 0.0 && s2 >= 0.0 {
@@ -344,29 +334,6 @@ impl ModifiedWind {
             segment_integral(dxi, s2a, s2)
         };
         self.u[k] + integral * self.inv_kappa
-    }
-}
-
-impl WindProfile for ModifiedWind {
-    #[inline]
-    fn speed(&self, z: f64) -> f64 {
-        if z <= self.z0 {
-            return 0.0;
-        }
-        self.speed_at_log(z.ln())
-    }
-
-    /// The logarithms in `f64x4`, the rest lane by lane.
-    #[inline]
-    fn speed_lanes(&self, z: L) -> L {
-        let (za, xi) = (z.to_array(), z.ln().to_array());
-        let mut out = [0.0; LANES];
-        for l in 0..LANES {
-            if za[l] > self.z0 {
-                out[l] = self.speed_at_log(xi[l]);
-            }
-        }
-        L::from(out)
     }
 
     fn friction_velocity(&self, z: f64) -> Option<f64> {
@@ -384,46 +351,6 @@ mod tests {
     const U: f64 = 0.4;
     const K: f64 = 0.4;
     const Z0: f64 = 2.5e-4 / 30.0;
-
-    /// The four-lane wind is the scalar wind of each lane, to the last few
-    /// bits, and zero at and below `z0` (including `z = 0` and below the bed).
-    #[test]
-    fn lane_wind_is_the_scalar_wind_of_each_lane() {
-        let log = LogLaw::new(U, K, Z0).unwrap();
-        let modified = ModifiedWind::new(
-            U,
-            K,
-            Z0,
-            1.225,
-            &[0.0, 1e-3, 1e-2, 0.1],
-            &[0.12, 0.08, 0.02, 0.0],
-        )
-        .unwrap();
-        for wind in [&log as &dyn WindProfile, &modified] {
-            let mut heights = vec![-1e-3, 0.0, Z0, Z0 * (1.0 + 1e-12)];
-            heights.extend((0..300).map(|k| Z0 * 1.05f64.powi(k)));
-            while heights.len() % LANES != 0 {
-                heights.push(1.0);
-            }
-            for z in heights.chunks(LANES) {
-                let lanes = wind
-                    .speed_lanes(L::from([z[0], z[1], z[2], z[3]]))
-                    .to_array();
-                for (l, &zl) in z.iter().enumerate() {
-                    let s = wind.speed(zl);
-                    if zl <= Z0 {
-                        assert_eq!(lanes[l], 0.0, "z {zl}");
-                    } else {
-                        assert!(
-                            (lanes[l] - s).abs() <= 1e-14 * s.abs().max(1e-3),
-                            "z {zl}: {} vs {s}",
-                            lanes[l]
-                        );
-                    }
-                }
-            }
-        }
-    }
     const RHO: f64 = 1.225;
 
     #[test]

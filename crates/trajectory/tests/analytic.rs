@@ -4,8 +4,8 @@ use aeolian_core::Physics;
 use trajectory::drag::{Drag, DragLawKind, drag_per_mass};
 use trajectory::{
     FlyOptions, LiftoffSample, LogLaw, ModifiedWind, Sample, StillAir, TrajectoryConfig,
-    TrajectoryError, TurbulenceModel, UniformWind, WindProfile, fly, fly_ensemble, fly_with,
-    free_flight, liftoff_velocity, terminal_velocity,
+    TrajectoryError, TurbulenceModel, UniformWind, fly, fly_ensemble, fly_with, free_flight,
+    liftoff_velocity, terminal_velocity,
 };
 
 fn typical() -> (Physics, TrajectoryConfig, LogLaw, [f64; 2]) {
@@ -530,72 +530,4 @@ fn bad_input_gives_a_clear_error() {
     )
     .unwrap_err();
     assert!(msg(e).contains("sample 1"));
-}
-
-/// A hop flown in an ensemble's SIMD lane has the bits of the same hop
-/// flown alone by `fly_with`: whatever its lane, its neighbours (which land
-/// at other times, and leave lanes idle at the end of a chunk of 64, here
-/// after 37 and 101 samples), the wind (log law, grain-modified), the drag
-/// law, turbulence (each sample's own stream) and Magnus lift.
-#[test]
-fn a_hop_in_a_lane_is_the_hop_flown_alone() {
-    let (p, cfg, log_law, _) = typical();
-    let z0 = cfg.roughness_length(p.diameter);
-    let modified = ModifiedWind::new(
-        0.4,
-        p.von_karman,
-        z0,
-        p.fluid_density,
-        &[0.0, 1e-3, 1e-2, 0.1],
-        &[0.12, 0.08, 0.02, 0.0],
-    )
-    .unwrap();
-    let mut samples = trajectory::sample_liftoffs(101, 0.8, 45.0, 30.0, 3).unwrap();
-    for (k, s) in samples.iter_mut().enumerate() {
-        s.spin = 150.0 * (k % 5) as f64;
-    }
-    let variants = [
-        cfg.clone(),
-        TrajectoryConfig {
-            turbulence: TurbulenceModel::RandomWalk,
-            ..cfg.clone()
-        },
-        TrajectoryConfig {
-            magnus: true,
-            ..cfg.clone()
-        },
-        TrajectoryConfig {
-            drag_law: DragLawKind::SchillerNaumann1933,
-            ..cfg.clone()
-        },
-    ];
-    let seed = 4;
-    for c in &variants {
-        for (name, wind) in [
-            ("log law", &log_law as &dyn WindProfile),
-            ("modified", &modified),
-        ] {
-            for n in [37, 101] {
-                let e = fly_ensemble(&p, c, wind, &samples[..n], 1.0, seed).unwrap();
-                for (i, s) in samples[..n].iter().enumerate() {
-                    let mut rng = (c.turbulence == TurbulenceModel::RandomWalk).then(|| {
-                        aeolian_core::rng::stream(
-                            seed,
-                            &[trajectory::turbulence::TURBULENCE_STREAM, i as u64],
-                        )
-                    });
-                    let opts = FlyOptions {
-                        noise: rng.as_mut(),
-                        ..Default::default()
-                    };
-                    let alone = fly_with(&p, c, wind, s.velocity, s.spin, opts).unwrap();
-                    assert_eq!(
-                        e.hops[i], alone,
-                        "sample {i} of {n}, {name}, {:?}, magnus {}, {:?}",
-                        c.turbulence, c.magnus, c.drag_law
-                    );
-                }
-            }
-        }
-    }
 }
