@@ -143,7 +143,7 @@ pub fn fly<W: WindProfile + ?Sized>(
 }
 
 /// Right-hand side of the equation of motion, per unit mass.
-pub(crate) struct Motion<'w, W: WindProfile + ?Sized> {
+struct Motion<'w, W: WindProfile + ?Sized> {
     wind: &'w W,
     drag: GrainDrag,
     /// `1 / (1 + C_M/s)`.
@@ -158,7 +158,7 @@ pub(crate) struct Motion<'w, W: WindProfile + ?Sized> {
 
 impl<W: WindProfile + ?Sized> Motion<'_, W> {
     #[inline]
-    pub(crate) fn rhs(&self, y: &Vector) -> Vector {
+    fn rhs(&self, y: &Vector) -> Vector {
         let w = [
             self.wind.speed(y[1]) + self.eddy[0] - y[2],
             self.eddy[1] - y[3],
@@ -201,211 +201,105 @@ pub fn fly_with<W: WindProfile + ?Sized>(
     spin: f64,
     mut opts: FlyOptions<'_, '_>,
 ) -> Result<Hop, TrajectoryError> {
-    let mut flight = Flight::new(physics, cfg, wind, liftoff, spin, &mut opts)?;
-    loop {
-        let h = flight.propose()?;
-        let step = rk::attempt(
-            &mut |s: &Vector| flight.motion.rhs(s),
-            &flight.y,
-            &flight.k1,
-            h,
-            cfg.rtol,
-            cfg.atol,
-        );
-        if let Some(hop) = flight.advance(step, &mut opts)? {
-            return Ok(hop);
-        }
+    check_inputs(physics, cfg, liftoff, spin)?;
+    let turbulent = cfg.turbulence == TurbulenceModel::RandomWalk;
+    if turbulent && opts.noise.is_none() {
+        return Err(TrajectoryError::TurbulenceNeedsRng);
     }
-}
-
-/// One hop in flight: the integrator's state between attempted steps. The
-/// hop's loop is [`Flight::propose`] (the next step size), one
-/// Dormand-Prince attempt of that size from `y` with `k1`, and
-/// [`Flight::advance`] (accept or reject it, find the apex and the landing,
-/// tally and trace), until `advance` returns the hop.
-pub(crate) struct Flight<'a, W: WindProfile + ?Sized> {
-    physics: &'a Physics,
-    cfg: &'a TrajectoryConfig,
-    pub(crate) motion: Motion<'a, W>,
-    liftoff: [f64; 2],
-    spin: f64,
-    turbulent: bool,
-    kink: Option<f64>,
-    per_step: usize,
-    /// State at `t` and its derivative.
-    pub(crate) y: Vector,
-    pub(crate) k1: Vector,
-    t: f64,
-    /// The step size to try next, the controller's proposal before the
-    /// kink and eddy limits of [`Flight::propose`], and whether the eddy
-    /// renewal limited the step being attempted.
-    h: f64,
-    h_free: f64,
-    eddy_limited: bool,
-    next_eddy: f64,
-    height: f64,
-    accepted: usize,
-    rejected: usize,
-    last_rejected: bool,
-    control: rk::Controller,
-}
-
-impl<'a, W: WindProfile + ?Sized> Flight<'a, W> {
-    /// A hop at lift-off (z = 0, `v = liftoff`): checks the inputs, draws the
-    /// first eddy (turbulence), takes the starting step, and records the
-    /// lift-off in the trace and the tally.
-    pub(crate) fn new(
-        physics: &'a Physics,
-        cfg: &'a TrajectoryConfig,
-        wind: &'a W,
-        liftoff: [f64; 2],
-        spin: f64,
-        opts: &mut FlyOptions<'_, '_>,
-    ) -> Result<Self, TrajectoryError> {
-        check_inputs(physics, cfg, liftoff, spin)?;
-        let turbulent = cfg.turbulence == TurbulenceModel::RandomWalk;
-        if turbulent && opts.noise.is_none() {
-            return Err(TrajectoryError::TurbulenceNeedsRng);
-        }
-        let motion = Motion {
-            wind,
-            drag: GrainDrag::new(physics, Drag::new(cfg.drag_law, cfg.drag_coefficient)),
-            inv_inertia: 1.0 / physics.added_mass_factor(),
-            gravity: physics.reduced_gravity(),
-            magnus: if cfg.magnus {
-                DRAG_PREFACTOR * physics.fluid_density / physics.grain_density * spin
-            } else {
-                0.0
-            },
-            eddy: [0.0, 0.0],
+    let mut motion = Motion {
+        wind,
+        drag: GrainDrag::new(physics, Drag::new(cfg.drag_law, cfg.drag_coefficient)),
+        inv_inertia: 1.0 / physics.added_mass_factor(),
+        gravity: physics.reduced_gravity(),
+        magnus: if cfg.magnus {
+            DRAG_PREFACTOR * physics.fluid_density / physics.grain_density * spin
+        } else {
+            0.0
+        },
+        eddy: [0.0, 0.0],
+    };
+    let mut next_eddy = f64::INFINITY;
+    let new_eddy =
+        |motion: &mut Motion<'_, W>, rng: &mut Pcg64, z: f64| -> Result<f64, TrajectoryError> {
+            let uf = motion
+                .wind
+                .friction_velocity(z)
+                .ok_or(TrajectoryError::TurbulenceNeedsFrictionVelocity)?;
+            let (su, sw) = (cfg.sigma_u_over_u_star * uf, cfg.sigma_w_over_u_star * uf);
+            motion.eddy = turbulence::draw_fluctuation(rng, su, sw);
+            Ok(turbulence::eddy_lifetime(
+                cfg.lagrangian_time_coefficient,
+                z,
+                physics.diameter,
+                sw,
+            ))
         };
-        let y: Vector = [0.0, 0.0, liftoff[0], liftoff[1], 0.0, 0.0];
-        let mut f = Self {
-            physics,
-            cfg,
-            motion,
-            liftoff,
-            spin,
-            turbulent,
-            kink: wind.kink_height().filter(|z| z.is_finite() && *z > 0.0),
-            per_step: opts.trace_points_per_step.max(1),
-            y,
-            k1: [0.0; rk::N],
+    if turbulent {
+        next_eddy = new_eddy(&mut motion, opts.noise.as_deref_mut().unwrap(), 0.0)?;
+    }
+
+    let (rtol, atol) = (cfg.rtol, cfg.atol);
+    let mut y: Vector = [0.0, 0.0, liftoff[0], liftoff[1], 0.0, 0.0];
+    let mut t = 0.0;
+    let mut k1 = motion.rhs(&y);
+    let mut h = rk::initial_step(&mut |s: &Vector| motion.rhs(s), &y, &k1, rtol, atol);
+    let mut height: f64 = 0.0;
+    let (mut accepted, mut rejected) = (0usize, 0usize);
+    let mut last_rejected = false;
+    let mut control = rk::Controller::default();
+    let kink = wind.kink_height().filter(|z| z.is_finite() && *z > 0.0);
+    let per_step = opts.trace_points_per_step.max(1);
+    if let Some(tr) = opts.trace.as_deref_mut() {
+        tr.push(Sample {
             t: 0.0,
-            h: 0.0,
-            h_free: 0.0,
-            eddy_limited: false,
-            next_eddy: f64::INFINITY,
-            height: 0.0,
-            accepted: 0,
-            rejected: 0,
-            last_rejected: false,
-            control: rk::Controller::default(),
-        };
-        if turbulent {
-            f.next_eddy = f.new_eddy(opts.noise.as_deref_mut().unwrap(), 0.0)?;
-        }
-        f.k1 = f.motion.rhs(&f.y);
-        f.h = rk::initial_step(
-            &mut |s: &Vector| f.motion.rhs(s),
-            &f.y,
-            &f.k1,
-            cfg.rtol,
-            cfg.atol,
-        );
-        if let Some(tr) = opts.trace.as_deref_mut() {
-            tr.push(Sample {
-                t: 0.0,
-                position: [0.0, 0.0],
-                velocity: liftoff,
-            });
-        }
-        if let Some(p) = opts.profile.as_deref_mut() {
-            p.liftoff(liftoff[0]);
-        }
-        Ok(f)
+            position: [0.0, 0.0],
+            velocity: liftoff,
+        });
+    }
+    if let Some(p) = opts.profile.as_deref_mut() {
+        p.liftoff(liftoff[0]);
     }
 
-    /// A new eddy at height `z`; returns its lifetime \[s\].
-    fn new_eddy(&mut self, rng: &mut Pcg64, z: f64) -> Result<f64, TrajectoryError> {
-        let cfg = self.cfg;
-        let uf = self
-            .motion
-            .wind
-            .friction_velocity(z)
-            .ok_or(TrajectoryError::TurbulenceNeedsFrictionVelocity)?;
-        let (su, sw) = (cfg.sigma_u_over_u_star * uf, cfg.sigma_w_over_u_star * uf);
-        self.motion.eddy = turbulence::draw_fluctuation(rng, su, sw);
-        Ok(turbulence::eddy_lifetime(
-            cfg.lagrangian_time_coefficient,
-            z,
-            self.physics.diameter,
-            sw,
-        ))
-    }
-
-    /// The size of the next step to attempt: the controller's proposal,
-    /// ended just past the wind's kink and at the next eddy renewal. Errors
-    /// when the step budget is spent or the step underflows.
-    pub(crate) fn propose(&mut self) -> Result<f64, TrajectoryError> {
-        let (accepted, rejected) = (self.accepted, self.rejected);
-        if accepted + rejected >= self.cfg.max_steps {
+    loop {
+        if accepted + rejected >= cfg.max_steps {
             return Err(TrajectoryError::StepLimit {
                 steps: accepted + rejected,
-                time: self.t,
-                height: self.y[1],
+                time: t,
+                height: y[1],
             });
         }
-        let mut h = self.h;
-        self.h_free = h;
-        if let Some(zk) = self.kink {
+        let h_free = h;
+        if let Some(zk) = kink {
             // end the step just past the kink of the wind at z0 rather than straddling it
-            let (z, vz) = (self.y[1], self.y[3]);
+            let (z, vz) = (y[1], y[3]);
             let cross = (z < zk && z + h * vz > zk) || (z > zk && z + h * vz < zk);
             if cross && vz != 0.0 {
                 h = h.min((zk - z) / vz * KINK_OVERSHOOT);
             }
         }
-        self.eddy_limited = self.turbulent && self.t + h >= self.next_eddy;
-        if self.eddy_limited {
-            h = self.next_eddy - self.t;
+        let eddy_limited = turbulent && t + h >= next_eddy;
+        if eddy_limited {
+            h = next_eddy - t;
         }
-        if h.is_nan() || h <= f64::EPSILON * self.t.max(f64::MIN_POSITIVE) * 4.0 {
-            return Err(TrajectoryError::StepUnderflow {
-                time: self.t,
-                step: h,
-            });
+        if h.is_nan() || h <= f64::EPSILON * t.max(f64::MIN_POSITIVE) * 4.0 {
+            return Err(TrajectoryError::StepUnderflow { time: t, step: h });
         }
-        self.h = h;
-        Ok(h)
-    }
-
-    /// Take the attempted step of size [`Flight::propose`]'s: reject it
-    /// (and shrink the step), or accept it, with the apex, the tally and
-    /// the trace of its part of the hop; `Some(hop)` once it lands.
-    pub(crate) fn advance(
-        &mut self,
-        step: rk::Step,
-        opts: &mut FlyOptions<'_, '_>,
-    ) -> Result<Option<Hop>, TrajectoryError> {
-        let (rtol, atol) = (self.cfg.rtol, self.cfg.atol);
-        let h = self.h;
+        let step = rk::attempt(&mut |s: &Vector| motion.rhs(s), &y, &k1, h, rtol, atol);
         if !step.err.is_finite() || step.y1.iter().any(|v| !v.is_finite()) {
             // e.g. an overflow in a far too long trial step: shrink and retry
             // (a persistent failure ends as a step-size underflow)
-            self.rejected += 1;
-            self.last_rejected = true;
-            self.h = h * rk::MIN_SHRINK;
-            return Ok(None);
+            rejected += 1;
+            last_rejected = true;
+            h *= rk::MIN_SHRINK;
+            continue;
         }
         if step.err > 1.0 {
-            self.rejected += 1;
-            self.last_rejected = true;
-            self.h = h * rk::step_factor(step.err);
-            return Ok(None);
+            rejected += 1;
+            last_rejected = true;
+            h *= rk::step_factor(step.err);
+            continue;
         }
-        self.accepted += 1;
-        let t = self.t;
+        accepted += 1;
         let landed = step.y1[1] <= 0.0;
         let rising = step.y0[3] > 0.0;
         let apex_here = rising && step.k[6][1] <= 0.0;
@@ -427,12 +321,9 @@ impl<'a, W: WindProfile + ?Sized> Flight<'a, W> {
             } else {
                 None
             };
-            let motion = &self.motion;
             let mut rhs = |v: &Vector| motion.rhs(v);
             if let Some(ta) = apex {
-                self.height = self
-                    .height
-                    .max(refined_apex(&mut rhs, &step, ta, rtol, atol));
+                height = height.max(refined_apex(&mut rhs, &step, ta, rtol, atol));
             }
             // the landing state: a 5th-order sub-step from the step start to the
             // dense-output root, then one Newton correction onto z = 0
@@ -451,7 +342,6 @@ impl<'a, W: WindProfile + ?Sized> Flight<'a, W> {
                 }
             }
             if let Some(tr) = opts.trace.as_deref_mut() {
-                let per_step = self.per_step;
                 for j in 1..=per_step {
                     let th = end * j as f64 / per_step as f64;
                     let (s, ts) = match landing {
@@ -466,27 +356,29 @@ impl<'a, W: WindProfile + ?Sized> Flight<'a, W> {
                 }
             }
             if let Some((s, dt)) = landing {
-                return Ok(Some(make_hop(
-                    self.physics,
-                    self.liftoff,
-                    self.spin,
+                return Ok(make_hop(
+                    physics,
+                    liftoff,
+                    spin,
                     &s,
                     t + end * h + dt,
-                    self.height,
-                    self.accepted,
-                    self.rejected,
-                )));
+                    height,
+                    accepted,
+                    rejected,
+                ));
             }
+            height = height.max(step.y1[1]);
+        } else {
+            height = height.max(step.y1[1]);
         }
-        self.height = self.height.max(step.y1[1]);
-        self.t = t + h;
-        self.y = step.y1;
-        self.k1 = step.k[6];
-        let mut h_next = self.control.accepted(h, step.err, self.last_rejected);
-        if self.eddy_limited && h < self.h_free {
+        t += h;
+        y = step.y1;
+        k1 = step.k[6];
+        let mut h_next = control.accepted(h, step.err, last_rejected);
+        if eddy_limited && h < h_free {
             // after a step shortened to meet an eddy renewal, resume with the
             // step the controller had proposed
-            h_next = h_next.max(self.h_free);
+            h_next = h_next.max(h_free);
         }
         // Descending towards the bed the wind's length scale is z itself
         // (du/dz = u*/(kappa z)): shrink the proposal with the time to reach
@@ -498,15 +390,17 @@ impl<'a, W: WindProfile + ?Sized> Flight<'a, W> {
                 h_next *= ratio.max(rk::MIN_SHRINK);
             }
         }
-        self.last_rejected = false;
-        if self.eddy_limited {
+        last_rejected = false;
+        if eddy_limited {
             // new eddy at the current height; the right-hand side jumps, so k1 is re-evaluated
-            let z = self.y[1].max(0.0);
-            self.next_eddy = self.t + self.new_eddy(opts.noise.as_deref_mut().unwrap(), z)?;
-            self.k1 = self.motion.rhs(&self.y);
+            next_eddy = t + new_eddy(
+                &mut motion,
+                opts.noise.as_deref_mut().unwrap(),
+                y[1].max(0.0),
+            )?;
+            k1 = motion.rhs(&y);
         }
-        self.h = h_next;
-        Ok(None)
+        h = h_next;
     }
 }
 
