@@ -39,12 +39,13 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("stage chain x 4 lanes");
     g.bench_function("scalar f64, platform ln/exp", |b| {
         b.iter(|| {
-            let mut v = [0.8; 4];
+            let (mut v, mut z) = ([0.8; 4], black_box(HEIGHTS));
             for _ in 0..ITERATIONS {
-                for (l, vl) in v.iter_mut().enumerate() {
-                    let w = [log_law(u_star, kappa, z0, black_box(HEIGHTS[l])) - *vl, -0.3];
+                for (vl, zl) in v.iter_mut().zip(z.iter_mut()) {
+                    let w = [log_law(u_star, kappa, z0, *zl) - *vl, -0.3];
                     let a = drag.per_mass(w);
                     *vl = *vl * RELAX + a[0] * 1e-4;
+                    *zl *= CLIMB;
                 }
             }
             v
