@@ -77,17 +77,10 @@ impl Physics {
     /// Check every field; the error names the field (`physics.<name>`).
     pub fn validate(&self) -> Valid {
         validate::closed("physics.diameter", self.diameter, 1e-6, 1e-1)?;
-        let range = |field: &str, v: f64, (lo, hi): (f64, f64)| validate::closed(field, v, lo, hi);
-        range(
-            "physics.grain_density",
-            self.grain_density,
-            GRAIN_DENSITY_RANGE,
-        )?;
-        range(
-            "physics.fluid_density",
-            self.fluid_density,
-            FLUID_DENSITY_RANGE,
-        )?;
+        let (lo, hi) = GRAIN_DENSITY_RANGE;
+        validate::closed("physics.grain_density", self.grain_density, lo, hi)?;
+        let (lo, hi) = FLUID_DENSITY_RANGE;
+        validate::closed("physics.fluid_density", self.fluid_density, lo, hi)?;
         if self.grain_density <= self.fluid_density {
             return Err(crate::ConfigError::new(
                 "physics.grain_density",
@@ -98,8 +91,10 @@ impl Physics {
                 ),
             ));
         }
-        range("physics.viscosity", self.viscosity, VISCOSITY_RANGE)?;
-        range("physics.gravity", self.gravity, GRAVITY_RANGE)?;
+        let (lo, hi) = VISCOSITY_RANGE;
+        validate::closed("physics.viscosity", self.viscosity, lo, hi)?;
+        let (lo, hi) = GRAVITY_RANGE;
+        validate::closed("physics.gravity", self.gravity, lo, hi)?;
         validate::closed("physics.von_karman", self.von_karman, 0.1, 1.0)?;
         Ok(())
     }
@@ -235,12 +230,13 @@ mod tests {
         for p in [mars, titan, venus, pluto] {
             p.validate().unwrap();
         }
-        let with = |set: fn(&mut Physics)| {
+        type Set = fn(&mut Physics);
+        let with = |set: Set| {
             let mut p = Physics::default();
             set(&mut p);
             p
         };
-        let cases: [(&str, fn(&mut Physics)); 6] = [
+        let cases: [(&str, Set); 6] = [
             ("physics.viscosity", |p| p.viscosity = 1e300),
             ("physics.viscosity", |p| p.viscosity = 1e-9),
             ("physics.gravity", |p| p.gravity = 1e3),
