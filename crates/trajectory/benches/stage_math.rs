@@ -13,7 +13,10 @@ use std::hint::black_box;
 
 use aeolian_core::Physics;
 use criterion::{Criterion, criterion_group, criterion_main};
-use trajectory::drag::{Drag, GrainDrag};
+use trajectory::TrajectoryConfig;
+use trajectory::drag::{
+    CHENG_NEWTON_COEFFICIENT, CHENG_STOKES_CONSTANT, DRAG_PREFACTOR, Drag, GrainDrag,
+};
 use trajectory::wind::log_law;
 use wide::f64x4;
 
@@ -30,12 +33,12 @@ const CLIMB: f64 = 1.0001;
 
 fn bench(c: &mut Criterion) {
     let p = Physics::default();
-    let (u_star, kappa, z0) = (0.4, p.von_karman, p.diameter / 30.0);
+    let z0 = TrajectoryConfig::default().roughness_length(p.diameter);
+    let (u_star, kappa) = (0.4, p.von_karman);
     let drag = GrainDrag::new(&p, Drag::Cheng1997);
-    // the constants of GrainDrag, for the SIMD replica of its Cheng branch
-    let re_per_speed = p.diameter / p.viscosity;
-    let cheng_k = (32.0 / re_per_speed).powf(2.0 / 3.0);
-    let k = 0.75 * p.fluid_density / (p.grain_density * p.diameter);
+    // the constants of GrainDrag (private), for the SIMD replica of its Cheng branch
+    let cheng_k = (CHENG_STOKES_CONSTANT / (p.diameter / p.viscosity)).powf(2.0 / 3.0);
+    let k = DRAG_PREFACTOR * p.fluid_density / (p.grain_density * p.diameter);
     let mut g = c.benchmark_group("stage chain x 4 lanes");
     g.bench_function("scalar f64, platform ln/exp", |b| {
         b.iter(|| {
@@ -60,7 +63,9 @@ fn bench(c: &mut Criterion) {
                 let wx = us * (z * zi).ln() - v;
                 let wz = f64x4::splat(-0.3);
                 let s = wx * wx + wz * wz;
-                let bb = f64x4::splat(cheng_k) + (s.ln() * f64x4::splat(1.0 / 3.0)).exp();
+                let bb = f64x4::splat(cheng_k)
+                    + f64x4::splat(CHENG_NEWTON_COEFFICIENT)
+                        * (s.ln() * f64x4::splat(1.0 / 3.0)).exp();
                 let ax = f64x4::splat(k) * bb * bb.sqrt() * wx;
                 v = v * f64x4::splat(RELAX) + ax * f64x4::splat(1e-4);
                 z *= f64x4::splat(CLIMB);
