@@ -16,6 +16,16 @@ pub const ADDED_MASS_COEFFICIENT: f64 = 0.5;
 /// Moment of inertia of a solid sphere in units of `m D^2`: `I = m D^2 / 10`.
 pub const SPHERE_INERTIA_FACTOR: f64 = 0.1;
 
+/// Allowed range of `physics.diameter` \[m\]: from the micron-sized dust
+/// that Martian dust storms and cometary outflows lift (1-3 um; Lemmon et
+/// al. 2004, Science 306, 1753) to pebbles (10 cm), two decades beyond the
+/// coarsest grains that wind moves on Earth (megaripple granules of a few
+/// mm; Lämmel et al. 2018, Nature Physics 14, 759).
+pub const DIAMETER_RANGE: (f64, f64) = (1e-6, 1e-1);
+/// Allowed range of `physics.von_karman` \[-\]: a sensitivity range far
+/// around the measured values, 0.37-0.42 (Högström 1988, Boundary-Layer
+/// Meteorol. 42, 55; Marusic et al. 2013, J. Fluid Mech. 716, R3: 0.39).
+pub const VON_KARMAN_RANGE: (f64, f64) = (0.1, 1.0);
 /// Allowed range of `physics.fluid_density` \[kg/m^3\]: from the thinnest
 /// atmosphere over a sand-covered surface in the planetary literature,
 /// Pluto's nitrogen at about 1 Pa and 40 K (`rho_f ~ 8e-5`; Telfer et al. 2018,
@@ -76,7 +86,8 @@ impl Default for Physics {
 impl Physics {
     /// Check every field; the error names the field (`physics.<name>`).
     pub fn validate(&self) -> Valid {
-        validate::closed("physics.diameter", self.diameter, 1e-6, 1e-1)?;
+        let (lo, hi) = DIAMETER_RANGE;
+        validate::closed("physics.diameter", self.diameter, lo, hi)?;
         let (lo, hi) = GRAIN_DENSITY_RANGE;
         validate::closed("physics.grain_density", self.grain_density, lo, hi)?;
         let (lo, hi) = FLUID_DENSITY_RANGE;
@@ -95,7 +106,8 @@ impl Physics {
         validate::closed("physics.viscosity", self.viscosity, lo, hi)?;
         let (lo, hi) = GRAVITY_RANGE;
         validate::closed("physics.gravity", self.gravity, lo, hi)?;
-        validate::closed("physics.von_karman", self.von_karman, 0.1, 1.0)?;
+        let (lo, hi) = VON_KARMAN_RANGE;
+        validate::closed("physics.von_karman", self.von_karman, lo, hi)?;
         Ok(())
     }
 
@@ -199,6 +211,41 @@ mod tests {
     /// ranges are refused naming the field and the range, before a run
     /// (a viscosity of 1e300 m^2/s used to end in a step-size underflow of
     /// the trajectory integrator, without the field's name).
+    /// The allowed ranges that `configs/default.toml` restates for its
+    /// readers are the ones enforced here: each `key [lo, hi]` of its
+    /// comment against the constant (a range changed in one place only
+    /// fails this).
+    #[test]
+    fn the_default_config_states_the_enforced_ranges() {
+        let config = include_str!("../../../configs/default.toml");
+        let comment: String = config
+            .lines()
+            .skip_while(|l| !l.starts_with("# Allowed ranges"))
+            .take_while(|l| l.starts_with('#'))
+            .map(|l| l.trim_start_matches('#').trim())
+            .collect::<Vec<_>>()
+            .join(" ");
+        let stated = |key: &str| -> (f64, f64) {
+            let at = comment
+                .find(&format!("{key} ["))
+                .unwrap_or_else(|| panic!("configs/default.toml states no range of {key}"));
+            let rest = &comment[at + key.len() + 2..];
+            let inner = &rest[..rest.find(']').expect("a closing bracket")];
+            let (lo, hi) = inner.split_once(',').expect("two numbers");
+            (lo.trim().parse().unwrap(), hi.trim().parse().unwrap())
+        };
+        for (key, range) in [
+            ("diameter", DIAMETER_RANGE),
+            ("grain_density", GRAIN_DENSITY_RANGE),
+            ("fluid_density", FLUID_DENSITY_RANGE),
+            ("viscosity", VISCOSITY_RANGE),
+            ("gravity", GRAVITY_RANGE),
+            ("von_karman", VON_KARMAN_RANGE),
+        ] {
+            assert_eq!(stated(key), range, "physics.{key}");
+        }
+    }
+
     #[test]
     fn planetary_physics_loads_and_the_ranges_are_enforced() {
         let mars = Physics {
@@ -236,7 +283,9 @@ mod tests {
             set(&mut p);
             p
         };
-        let cases: [(&str, Set); 6] = [
+        let cases: [(&str, Set); 8] = [
+            ("physics.diameter", |p| p.diameter = 0.5),
+            ("physics.von_karman", |p| p.von_karman = 2.0),
             ("physics.viscosity", |p| p.viscosity = 1e300),
             ("physics.viscosity", |p| p.viscosity = 1e-9),
             ("physics.gravity", |p| p.gravity = 1e3),
