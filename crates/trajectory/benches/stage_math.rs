@@ -7,7 +7,9 @@
 //! Each iteration feeds its result into the next, as the stages of a step
 //! do, so the figure is the chain's latency-and-throughput cost, per four
 //! lanes. `cargo bench -p trajectory --bench stage_math`; docs/performance.md
-//! reads it (the case for flying four hops per thread in SIMD lanes).
+//! reads it (the case for flying four hops per thread in SIMD lanes). A
+//! second group runs the scalar chain for one hop and for two interleaved
+//! hops: how far a stage is bound by latency rather than by throughput.
 
 use std::hint::black_box;
 
@@ -69,6 +71,38 @@ fn bench(c: &mut Criterion) {
                 let ax = f64x4::splat(k) * bb * bb.sqrt() * wx;
                 v = v * f64x4::splat(RELAX) + ax * f64x4::splat(1e-4);
                 z *= f64x4::splat(CLIMB);
+            }
+            v
+        })
+    });
+    g.finish();
+
+    // The same chain for one hop, and for two hops interleaved: if a hop's
+    // stages were bound by throughput, two chains would take twice as long
+    // as one; the ratio 2 x one / two is how much of the stage time is
+    // latency that a second hop could fill.
+    let mut g = c.benchmark_group("stage chain, one or two hops");
+    let stage = |v: f64, z: f64| {
+        let w = [log_law(u_star, kappa, z0, z) - v, -0.3];
+        let a = drag.per_mass(w);
+        v * RELAX + a[0] * 1e-4
+    };
+    g.bench_function("one chain", |b| {
+        b.iter(|| {
+            let (mut v, mut z) = (0.8, black_box(HEIGHTS[0]));
+            for _ in 0..ITERATIONS {
+                v = stage(v, z);
+                z *= CLIMB;
+            }
+            v
+        })
+    });
+    g.bench_function("two chains interleaved", |b| {
+        b.iter(|| {
+            let (mut v, mut z) = ([0.8, 0.7], black_box([HEIGHTS[0], HEIGHTS[1]]));
+            for _ in 0..ITERATIONS {
+                v = [stage(v[0], z[0]), stage(v[1], z[1])];
+                z = [z[0] * CLIMB, z[1] * CLIMB];
             }
             v
         })
