@@ -45,11 +45,12 @@ pub enum PlotError {
     /// plotters failed to draw (a backend or layout error).
     #[error("drawing failed: {0}")]
     Draw(String),
-    /// The SVG could not be written.
-    #[error("writing {}: {source}", path.display())]
+    /// The SVG could not be written (the I/O error is part of the message,
+    /// not a separate source, so that `{:#}` does not print it twice).
+    #[error("writing {}: {error}", path.display())]
     Write {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// A value a logarithmic axis cannot show.
     #[error(
@@ -86,8 +87,26 @@ pub fn svg(
         draw(&root)?;
         root.present()?;
     }
-    aeolian_core::output::write_text_atomically(path, &text).map_err(|source| PlotError::Write {
+    aeolian_core::output::write_text_atomically(path, &text).map_err(|error| PlotError::Write {
         path: path.to_path_buf(),
-        source,
+        error,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A write error prints its I/O error in the message and does not also
+    /// return it as `source()`, so that the chain `aeolian` prints (`{:#}`)
+    /// does not repeat it.
+    #[test]
+    fn a_write_error_prints_its_cause_once() {
+        let e = PlotError::Write {
+            path: "/x/q.svg".into(),
+            error: std::io::Error::other("disk full"),
+        };
+        assert!(std::error::Error::source(&e).is_none());
+        assert_eq!(e.to_string(), "writing /x/q.svg: disk full");
+    }
 }

@@ -42,10 +42,12 @@ pub enum SplashError {
         differences: String,
     },
     /// A file or directory could not be read or written.
-    #[error("{}: {source}", path.display())]
+    /// (the I/O error is part of the message, not a separate source, so
+    /// that `{:#}` does not print it twice)
+    #[error("{}: {error}", path.display())]
     IoAt {
         path: std::path::PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// Another build holds the lock of a cell store.
     #[error(
@@ -98,19 +100,19 @@ pub enum SplashError {
     Bed(#[from] dem::bed::BedError),
     /// A DEM impact (or its control run) failed.
     #[cfg(feature = "build")]
-    #[error("{cell}, realization {realization}: {source}")]
+    #[error("{cell}, realization {realization}: {error}")]
     Impact {
         cell: String,
         realization: usize,
-        source: dem::experiments::impact::ImpactError,
+        error: dem::experiments::impact::ImpactError,
     },
     /// A DEM control run (the bed under the wind alone) failed.
     #[cfg(feature = "build")]
-    #[error("control run of bed {bed} at tau* = {shields}: {source}")]
+    #[error("control run of bed {bed} at tau* = {shields}: {error}")]
     Control {
         bed: usize,
         shields: f64,
-        source: dem::experiments::impact::ImpactError,
+        error: dem::experiments::impact::ImpactError,
     },
 }
 
@@ -142,5 +144,18 @@ mod tests {
         assert_eq!(e.to_string(), "/x/t.h5: invalid splash data: bad");
         let io = SplashError::from(std::io::Error::other("disk full"));
         assert_eq!(io.to_string(), "disk full");
+    }
+
+    /// The errors that print an inner error in their message do not also
+    /// return it as their `source()`: `aeolian` prints the chain (`{:#}`),
+    /// which would repeat it (`/x: disk full: disk full`).
+    #[test]
+    fn an_inner_error_is_printed_once() {
+        let e = SplashError::IoAt {
+            path: "/x/cells".into(),
+            error: std::io::Error::other("disk full"),
+        };
+        assert!(std::error::Error::source(&e).is_none());
+        assert_eq!(e.to_string(), "/x/cells: disk full");
     }
 }

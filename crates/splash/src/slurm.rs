@@ -241,9 +241,9 @@ echo \"array job $array, merge job ${{merge%%;*}}\"
             self.merge_script()?,
             self.submit_script()?,
         );
-        std::fs::create_dir_all(&self.dir).map_err(|source| SplashError::IoAt {
+        std::fs::create_dir_all(&self.dir).map_err(|error| SplashError::IoAt {
             path: self.dir.clone(),
-            source,
+            error,
         })?;
         let w = Written {
             config: self.config_path(),
@@ -257,10 +257,10 @@ echo \"array job $array, merge job ${{merge%%;*}}\"
             (&w.merge, &merge),
             (&w.submit, &submit),
         ] {
-            aeolian_core::output::write_text_atomically(path, text).map_err(|source| {
+            aeolian_core::output::write_text_atomically(path, text).map_err(|error| {
                 SplashError::IoAt {
                     path: path.clone(),
-                    source,
+                    error,
                 }
             })?;
         }

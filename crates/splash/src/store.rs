@@ -51,9 +51,9 @@ pub struct CellStore {
 
 /// Attach the path to an I/O error.
 fn at(path: &Path) -> impl FnOnce(std::io::Error) -> SplashError + '_ {
-    move |source| SplashError::IoAt {
+    move |error| SplashError::IoAt {
         path: path.to_path_buf(),
-        source,
+        error,
     }
 }
 

@@ -178,7 +178,7 @@ fn fly_all<W: WindProfile + ?Sized>(
                 let hop = fly_with(physics, cfg, wind, s.velocity, s.spin, opts).map_err(|e| {
                     TrajectoryError::Sample {
                         index,
-                        source: Box::new(e),
+                        error: Box::new(e),
                     }
                 })?;
                 hops.push(hop);

@@ -43,12 +43,12 @@ pub enum TrajectoryError {
     /// Turbulent fluctuations need the local friction velocity, which this wind profile does not provide.
     #[error("trajectory.turbulence is on but the wind profile gives no friction velocity")]
     TurbulenceNeedsFrictionVelocity,
-    /// One sample of an ensemble failed.
-    #[error("lift-off sample {index}: {source}")]
+    /// One sample of an ensemble failed (the inner error is part of the
+    /// message, not a separate source, so that `{:#}` does not print it twice).
+    #[error("lift-off sample {index}: {error}")]
     Sample {
         index: usize,
-        #[source]
-        source: Box<TrajectoryError>,
+        error: Box<TrajectoryError>,
     },
 }
 

@@ -176,9 +176,9 @@ pub fn build<const D: usize>(
     if let Target::Table(out) = &plan.target {
         store.assemble()?.write_hdf5(out)?;
         drop(store); // releases the lock before the directory goes
-        std::fs::remove_dir_all(&plan.cells_dir).map_err(|source| SplashError::IoAt {
+        std::fs::remove_dir_all(&plan.cells_dir).map_err(|error| SplashError::IoAt {
             path: plan.cells_dir.clone(),
-            source,
+            error,
         })?;
         report.table = Some(out.clone());
         report.store = None;

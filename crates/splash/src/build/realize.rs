@@ -48,10 +48,10 @@ impl<const D: usize> Beds<D> {
                     beds.par_iter()
                         .enumerate()
                         .map(|(b, bed)| {
-                            control_run(bed, s, cfg, p).map_err(|source| SplashError::Control {
+                            control_run(bed, s, cfg, p).map_err(|error| SplashError::Control {
                                 bed: b,
                                 shields: s,
-                                source,
+                                error,
                             })
                         })
                         .collect::<Result<Vec<_>>>()
@@ -114,12 +114,12 @@ pub fn realization<const D: usize>(
         aim_y: rng.random::<f64>(),
     };
     let (out, _) = run_impact(&beds.beds[b], &spec, cfg, p, beds.control(shields, b), None)
-        .map_err(|source| SplashError::Impact {
+        .map_err(|error| SplashError::Impact {
             cell: format!(
                 "cell {cell} (V = {speed} sqrt(gD), alpha = {angle} deg, tau* = {shields})"
             ),
             realization: r,
-            source,
+            error,
         })?;
     let (rec, _) = to_record(&out, p);
     Ok((out, rec))
