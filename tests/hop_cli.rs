@@ -124,6 +124,71 @@ fn bad_input_is_a_clear_error() {
     }
 }
 
+/// A spin far beyond any grain's (1e300 rad/s used to end in a step-size
+/// underflow of the integrator that named neither the flag nor a range)
+/// is refused before any hop, naming `--spin` and its range.
+#[test]
+fn an_absurd_spin_is_refused_naming_the_flag() {
+    let out = hop(&[
+        "--u-star",
+        "0.4",
+        "--speed",
+        "1",
+        "--angle",
+        "40",
+        "--spin",
+        "1e300",
+        "--set",
+        "trajectory.magnus=true",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--spin") && err.contains("allowed"), "{err}");
+    // a fast but possible spin still flies (2000 rev/s)
+    json(&[
+        "--u-star",
+        "0.4",
+        "--speed",
+        "1",
+        "--angle",
+        "40",
+        "--spin",
+        "12566",
+        "--set",
+        "trajectory.magnus=true",
+        "--json",
+    ]);
+}
+
+/// A hop of an ensemble that fails is reported once, with its sample: the
+/// wrapping error holds the inner one in its message only, so that the
+/// chain printed by `aeolian` does not repeat it (it did: "lift-off sample
+/// 0: no landing after ...; raise trajectory.max_steps: no landing after ...").
+#[test]
+fn a_failed_ensemble_hop_is_reported_once() {
+    // a grain barely denser than the fluid sinks for minutes: the step limit ends it
+    let out = hop(&[
+        "--u-star",
+        "0.4",
+        "--speed",
+        "1",
+        "--angle",
+        "40",
+        "--ensemble",
+        "2",
+        "--set",
+        "physics.fluid_density=2000",
+        "--set",
+        "physics.grain_density=2001",
+        "--set",
+        "trajectory.max_steps=10",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("lift-off sample 0"), "{err}");
+    assert_eq!(err.matches("no landing after").count(), 1, "{err}");
+}
+
 #[test]
 fn trajectory_is_written_as_csv() {
     let dir = tempfile::tempdir().unwrap();

@@ -39,8 +39,8 @@ pub struct HopArgs {
     /// Lift-off angle [deg] from the horizontal, in (0, 180).
     #[arg(long, allow_negative_numbers = true)]
     pub angle: f64,
-    /// Lift-off spin [rad/s] about +y (> 0: top moving downwind); acts only
-    /// with trajectory.magnus = true.
+    /// Lift-off spin [rad/s] about +y (> 0: top moving downwind), |spin| <= 2000 m/s / D
+    /// (8e6 rad/s for 250 um); acts only with trajectory.magnus = true.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub spin: f64,
     /// Fly N hops (N >= 1) with lift-off velocities drawn around --speed/--angle and print the means.
@@ -58,6 +58,12 @@ pub const MAX_POINTS_PER_STEP: usize = 1000;
 /// Largest `--speed` \[m/s\]: lift-off speeds of saltation are a few m/s
 /// on Earth and tens on Mars; 1000 m/s is beyond any splash.
 pub const MAX_LIFTOFF_SPEED: f64 = 1000.0;
+/// Largest `|--spin|` \[rad/s\] in units of `2 MAX_LIFTOFF_SPEED / D`: the
+/// spin at which the grain's surface moves at the largest lift-off speed
+/// accepted (for 250 um sand 8e6 rad/s, where measured spins of saltating
+/// grains are 100-1000 rev/s, below 1e4 rad/s: White & Schulz 1977, "Magnus
+/// effect in saltation", J. Fluid Mech. 81, 497-512).
+pub const MAX_SPIN_SURFACE_SPEED: f64 = MAX_LIFTOFF_SPEED;
 /// Largest `--ensemble` (the hops are kept in memory; 10^8 hops is ~10 GB).
 pub const MAX_ENSEMBLE: usize = 100_000_000;
 
@@ -66,6 +72,7 @@ impl HopArgs {
     /// can take within the machine's; errors name the flag.
     pub fn validate(
         &self,
+        physics: &aeolian_core::Physics,
         tc: &trajectory::TrajectoryConfig,
     ) -> Result<(), aeolian_core::ConfigError> {
         use aeolian_core::validate;
@@ -77,11 +84,8 @@ impl HopArgs {
         )?;
         validate::left_open("--speed", self.speed, 0.0, MAX_LIFTOFF_SPEED)?;
         validate::open("--angle", self.angle, 0.0, 180.0)?;
-        if !self.spin.is_finite() {
-            return Err(aeolian_core::ConfigError::new(
-                "--spin", self.spin, "finite",
-            ));
-        }
+        let max_spin = 2.0 * MAX_SPIN_SURFACE_SPEED / physics.diameter;
+        validate::closed("--spin", self.spin, -max_spin, max_spin)?;
         validate::count(
             "--points-per-step",
             self.points_per_step,
@@ -116,7 +120,7 @@ impl HopArgs {
 
 pub fn run(common: &Common, args: &HopArgs) -> anyhow::Result<()> {
     let cfg = common.load_config()?;
-    args.validate(&cfg.trajectory)?;
+    args.validate(&cfg.physics, &cfg.trajectory)?;
     let p = &cfg.physics;
     let tc = &cfg.trajectory;
     let wind = LogLaw::new(args.u_star, p.von_karman, tc.roughness_length(p.diameter))?;
