@@ -160,6 +160,34 @@ fn impact_json_contract() {
     }
 }
 
+/// One impact has no variance: the table says so instead of printing
+/// `NaN` (it printed `restitution 0.569 (var NaN)`).
+#[test]
+fn one_impact_prints_no_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("impact.h5");
+    let sets: Vec<&str> = TINY.to_vec();
+    let o = aeolian(
+        &[
+            "impact",
+            "--speed",
+            "20",
+            "--angle",
+            "20",
+            "--impacts",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &sets,
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(text.contains("ejecta per impact"), "{text}");
+    assert!(!text.contains("NaN"), "{text}");
+    assert!(text.contains("undefined"), "{text}");
+}
+
 #[test]
 fn calibrate_json_contract_and_snippet() {
     let dir = tempfile::tempdir().unwrap();

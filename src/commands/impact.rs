@@ -141,29 +141,40 @@ fn go<const D: usize>(cfg: &Config, common: &Common, a: &ImpactArgs) -> anyhow::
         );
         println!("  rebound probability  {:.3}", s.rebound_probability);
         println!(
-            "  restitution          {:.3} (var {:.3})",
-            s.restitution_mean, s.restitution_var
+            "  restitution          {}",
+            mean_and_variance(s.restitution_mean, s.restitution_var, 3, "")
         );
         println!(
-            "  rebound angle        {:.1} deg (var {:.1})",
-            s.rebound_angle_mean, s.rebound_angle_var
+            "  rebound angle        {}",
+            mean_and_variance(s.rebound_angle_mean, s.rebound_angle_var, 1, " deg")
         );
         println!(
-            "  ejecta per impact    {:.2} (var {:.2})",
-            s.ejecta_mean, s.ejecta_var
+            "  ejecta per impact    {}",
+            mean_and_variance(s.ejecta_mean, s.ejecta_var, 2, "")
         );
         println!(
-            "  ejection speed       {:.3} sqrt(gD) (var {:.3})",
-            s.ejection_speed_mean, s.ejection_speed_var
+            "  ejection speed       {}",
+            mean_and_variance(s.ejection_speed_mean, s.ejection_speed_var, 3, " sqrt(gD)")
         );
         println!(
-            "  ejection angle       {:.1} deg (var {:.1})",
-            s.ejection_angle_mean, s.ejection_angle_var
+            "  ejection angle       {}",
+            mean_and_variance(s.ejection_angle_mean, s.ejection_angle_var, 1, " deg")
         );
         println!("  wind-mobilized (left out) {flagged}");
         println!("  {:.2e} particle-steps/s per thread; {secs:.1} s", rate);
     }
     Ok(())
+}
+
+/// `mean unit (var v)` with `digits` decimals, saying so where a statistic
+/// has too few samples to exist instead of printing `NaN`: no variance from
+/// one sample, no mean from none (e.g. no rebound among the impacts).
+fn mean_and_variance(mean: f64, var: f64, digits: usize, unit: &str) -> String {
+    match (mean.is_finite(), var.is_finite()) {
+        (true, true) => format!("{mean:.digits$}{unit} (var {var:.digits$})"),
+        (true, false) => format!("{mean:.digits$}{unit} (var undefined: one sample)"),
+        _ => "undefined (no sample)".to_string(),
+    }
 }
 
 pub fn run(common: &Common, args: &ImpactArgs) -> anyhow::Result<()> {
