@@ -89,6 +89,43 @@ fn run_with_synthetic_splash_reports_the_contract_and_sane_physics() {
     assert_eq!(qs, q);
 }
 
+/// A run whose every u* is below the threshold is a result, not an error:
+/// it writes all its files (profiles.svg says that nothing moves; it used to
+/// end the run with "nothing to draw on the logarithmic y axis") and its
+/// table shows `-`, not `NaN`, where a quantity is undefined.
+#[test]
+fn a_run_without_transport_writes_its_files_and_no_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("run");
+    let mut args = vec![
+        "run",
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--set",
+        "steady.u_stars=[0.05, 0.08]",
+    ];
+    args.extend_from_slice(&SYNTHETIC);
+    let out = aeolian(&args);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("no sustained saltation"), "{text}");
+    assert!(!text.contains("NaN"), "{text}");
+    for f in [
+        "run.h5",
+        "transport_rate.svg",
+        "profiles.svg",
+        "bed_stress.svg",
+    ] {
+        assert!(out_dir.join(f).is_file(), "{f} not written: {text}");
+    }
+    let svg = std::fs::read_to_string(out_dir.join("profiles.svg")).unwrap();
+    assert!(svg.contains("no transport at any u*"), "profiles.svg");
+}
+
 #[test]
 fn missing_table_is_a_clear_error() {
     let out = aeolian(&["run", "--set", "steady.table=\"/nonexistent/table.h5\""]);

@@ -231,24 +231,30 @@ pub fn print_summary(tr: &Transport) {
             steady::Outcome::NotConverged(r) => format!("NOT CONVERGED: {r}"),
         };
         println!(
-            "{:>7.3} {:>11.4e} {:>10.2e} {:>9.3} {:>9.2} {:>9.3} {:>9.2} {:>9.1} {:>9.4} {:>9.2} {:>9.2} {:>9.1}  {outcome}",
+            "{:>7.3} {:>11.4e} {:>10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9.4} {:>9} {:>9} {:>9.1}  {outcome}",
             s.u_star,
             s.transport_rate,
-            tr.q_error(i),
-            s.mean_impact_speed,
-            s.mean_impact_angle_deg,
-            s.split.saltation_impact_speed,
-            s.split.saltation_impact_angle_deg,
-            100.0 * s.split.reptation_fraction,
+            cell(tr.q_error(i), |v| format!("{v:.2e}")),
+            cell(s.mean_impact_speed, |v| format!("{v:.3}")),
+            cell(s.mean_impact_angle_deg, |v| format!("{v:.2}")),
+            cell(s.split.saltation_impact_speed, |v| format!("{v:.3}")),
+            cell(s.split.saltation_impact_angle_deg, |v| format!("{v:.2}")),
+            cell(100.0 * s.split.reptation_fraction, |v| format!("{v:.1}")),
             s.bed_shields,
-            s.flux_efold.map(|f| f.height * 1e3).unwrap_or(f64::NAN),
-            s.flux_height.map(|h| h * 1e3).unwrap_or(f64::NAN),
+            cell(
+                s.flux_efold.map_or(f64::NAN, |f| f.height * 1e3),
+                |v| format!("{v:.2}")
+            ),
+            cell(s.flux_height.map_or(f64::NAN, |h| h * 1e3), |v| format!(
+                "{v:.2}"
+            )),
             100.0 * s.splash_clamped as f64 / s.splash_queries.max(1) as f64,
         );
     }
     println!(
         "V_salt, a_salt: impacts of saltation hops (apex >= steady.reptation_height D); rept_Q: share of Q in reptation; \
-         z_q: e-folding height of the exponential fit of q(z) over steady.efold_fit_*; z_mean: flux-weighted mean height"
+         z_q: e-folding height of the exponential fit of q(z) over steady.efold_fit_*; z_mean: flux-weighted mean height; \
+         -: undefined at that point (no transport, no hop of that kind, or no fit)"
     );
     if let Some(sp) = &tr.splash_spread {
         println!(
@@ -259,7 +265,7 @@ pub fn print_summary(tr: &Transport) {
     }
     for f in &tr.law_fits {
         println!(
-            "law fit {}: C = {:.3} +- {:.3}{} (chi2/dof = {:.2}, {} points)",
+            "law fit {}: C = {:.3} +- {:.3}{} (chi2/dof = {}, {} points)",
             f.formula,
             f.c,
             f.c_error,
@@ -278,7 +284,11 @@ pub fn print_summary(tr: &Transport) {
             } else {
                 String::new()
             },
-            f.chi2_per_dof,
+            if f.chi2_per_dof.is_finite() {
+                format!("{:.2}", f.chi2_per_dof)
+            } else {
+                "undefined: no degree of freedom left".to_string()
+            },
             f.points
         );
     }
@@ -440,13 +450,39 @@ fn plot_profiles(
             ));
         }
     }
-    Ok(semilog_y_chart(
-        path,
+    let (title, x_label, y_label) = (
         "Horizontal mass flux profiles (from 1 D up)",
         "height z [m]",
         "mass flux q(z) [kg/m^2/s] (log)",
-        &curves,
-    )?)
+    );
+    if curves.is_empty() {
+        // no u* of the run carries grains (all below the threshold): the
+        // log axis has nothing to span, so an empty frame that says why
+        let title = format!("{title}: no transport at any u* of this run");
+        let mut c = plot::Chart::new(&title, x_label, y_label, &curves);
+        c.y_scale = plot::Scale::LogOmitNonPositive;
+        c.x_range = Some((0.0, top));
+        c.y_range = Some(EMPTY_FLUX_AXIS);
+        return Ok(plot::svg(path, plot::chart::PAGE_SIZE, |root| {
+            plot::panel(root, &c)
+        })?);
+    }
+    Ok(semilog_y_chart(path, title, x_label, y_label, &curves)?)
+}
+
+/// The flux axis of profiles.svg when no point has transport \[kg/m^2/s\]:
+/// the decades of measured saltation fluxes (Bagnold's traps to the bed).
+const EMPTY_FLUX_AXIS: (f64, f64) = (1e-4, 1.0);
+
+/// A cell of the summary table: `show(v)`, or `-` where the quantity is
+/// undefined at that point (a non-finite value, e.g. `Q_err` without
+/// transport), instead of `NaN`.
+fn cell(v: f64, show: impl Fn(f64) -> String) -> String {
+    if v.is_finite() {
+        show(v)
+    } else {
+        "-".to_string()
+    }
 }
 
 /// Heights plotted in profiles.svg: up to this multiple of the top of the fit range.
