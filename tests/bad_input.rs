@@ -61,7 +61,7 @@ fn run_on_table_refused(table: &Path, needles: &[&str]) {
 #[test]
 fn numeric_flags_are_validated_like_config_keys() {
     // defect 1: NaN ran the whole study, then panicked; the rest were clamped
-    let cases: [(&[&str], &str); 12] = [
+    let cases: [(&[&str], &str); 13] = [
         (&["shields", "--speeds", "nan"], "--speeds[0]"),
         (&["shields", "--speeds=-5"], "--speeds[0]"),
         (&["shields", "--speeds", "10,1e9"], "--speeds[1]"),
@@ -76,6 +76,13 @@ fn numeric_flags_are_validated_like_config_keys() {
         (
             &[
                 "hop", "--u-star", "0.4", "--speed", "1", "--angle", "40", "--spin", "inf",
+            ],
+            "--spin",
+        ),
+        // 1e300 rad/s ended in a step-size underflow that named neither flag nor range
+        (
+            &[
+                "hop", "--u-star", "0.4", "--speed", "1", "--angle", "40", "--spin", "1e300",
             ],
             "--spin",
         ),

@@ -124,40 +124,21 @@ fn bad_input_is_a_clear_error() {
     }
 }
 
-/// A spin far beyond any grain's (1e300 rad/s used to end in a step-size
-/// underflow of the integrator that named neither the flag nor a range)
-/// is refused before any hop, naming `--spin` and its range.
+/// The lift-off of the hops below: u* = 0.4 m/s, 1 m/s at 40 deg.
+const BASE: [&str; 6] = ["--u-star", "0.4", "--speed", "1", "--angle", "40"];
+
+/// A fast but possible spin (2000 rev/s) flies with Magnus lift; a spin
+/// beyond any grain's is refused (tests/bad_input.rs).
 #[test]
-fn an_absurd_spin_is_refused_naming_the_flag() {
-    let out = hop(&[
-        "--u-star",
-        "0.4",
-        "--speed",
-        "1",
-        "--angle",
-        "40",
-        "--spin",
-        "1e300",
-        "--set",
-        "trajectory.magnus=true",
-    ]);
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("--spin") && err.contains("allowed"), "{err}");
-    // a fast but possible spin still flies (2000 rev/s)
-    json(&[
-        "--u-star",
-        "0.4",
-        "--speed",
-        "1",
-        "--angle",
-        "40",
+fn a_fast_spin_flies() {
+    let extra = [
         "--spin",
         "12566",
         "--set",
         "trajectory.magnus=true",
         "--json",
-    ]);
+    ];
+    json(&[&BASE[..], &extra].concat());
 }
 
 /// A hop of an ensemble that fails is reported once, with its sample: the
@@ -167,13 +148,7 @@ fn an_absurd_spin_is_refused_naming_the_flag() {
 #[test]
 fn a_failed_ensemble_hop_is_reported_once() {
     // a grain barely denser than the fluid sinks for minutes: the step limit ends it
-    let out = hop(&[
-        "--u-star",
-        "0.4",
-        "--speed",
-        "1",
-        "--angle",
-        "40",
+    let extra = [
         "--ensemble",
         "2",
         "--set",
@@ -182,7 +157,8 @@ fn a_failed_ensemble_hop_is_reported_once() {
         "physics.grain_density=2001",
         "--set",
         "trajectory.max_steps=10",
-    ]);
+    ];
+    let out = hop(&[&BASE[..], &extra].concat());
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("lift-off sample 0"), "{err}");
