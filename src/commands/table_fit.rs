@@ -107,20 +107,28 @@ pub fn run(common: &Common, a: &FitArgs) -> anyhow::Result<()> {
                 .enumerate()
                 .map(|(i, n)| {
                     if l.free[i] {
-                        format!("{n} = {:.4} +- {:.4}", l.params[i], errors[i])
+                        format!(
+                            "{n} = {} +- {}",
+                            parameter(l.params[i]),
+                            parameter(errors[i])
+                        )
                     } else {
                         format!("{n} = 0 (fixed: not determined by the grid)")
                     }
                 })
                 .collect();
             println!(
-                "  {:<20} {} ({})\n  {:<20} {}; chi2/dof = {:.2} ({} dof; {} cells, {} without enough samples)",
+                "  {:<20} {} ({})\n  {:<20} {}; chi2/dof = {} ({} dof; {} cells, {} without enough samples)",
                 l.quantity.name(),
                 l.form.formula(),
                 l.form.citation(),
                 "",
                 params.join(", "),
-                l.chi2_per_dof,
+                if l.chi2_per_dof.is_finite() {
+                    format!("{:.2}", l.chi2_per_dof)
+                } else {
+                    "undefined".to_string()
+                },
                 l.dof,
                 l.cells_used,
                 l.cells_skipped
@@ -132,4 +140,31 @@ pub fn run(common: &Common, a: &FitArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// A fitted parameter or its error for the summary: four decimals where
+/// that shows four significant digits or fewer lost ones (`|v|` in
+/// `[1e-2, 1e5)`), else scientific with four decimals, so that a small
+/// parameter does not print as `0.0000 +- 0.0000`.
+fn parameter(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-2..1e5).contains(&v.abs()) {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parameter;
+
+    #[test]
+    fn small_parameters_keep_their_digits() {
+        assert_eq!(parameter(2.3e-9), "2.3000e-9");
+        assert_eq!(parameter(-4.5e-5), "-4.5000e-5");
+        assert_eq!(parameter(0.5814), "0.5814");
+        assert_eq!(parameter(33.53), "33.5300");
+        assert_eq!(parameter(0.0), "0.0000");
+        assert_eq!(parameter(2.5e6), "2.5000e6");
+    }
 }
