@@ -135,16 +135,22 @@ pub struct ModifiedWind {
     root: Vec<f64>,
     /// `1 / kappa`.
     inv_kappa: f64,
-    /// Segment lookup: `BUCKETS_PER_SEGMENT` equal buckets per segment on
-    /// average between the first and the last node, each holding the segment
-    /// of its left end; `(xi_last - xi_0) / buckets` inverted.
+    /// Segment lookup from the bits of `z` (an `f64 > 0` orders as its bit
+    /// pattern, which grows about linearly with `log2 z`): bucket `b` holds
+    /// the segment of its lower end, the height of bits `bits_z0 + (b <<
+    /// bucket_shift)`, with about [`BUCKETS_PER_SEGMENT`] buckets per
+    /// segment between the first and the last node. The bucket needs no
+    /// `ln z`, so it is found while `ln z` is computed (a shorter dependent
+    /// chain in every Runge-Kutta stage; issue 9).
     bucket_segment: Vec<usize>,
-    inv_bucket_width: f64,
+    bits_z0: u64,
+    bucket_shift: u32,
 }
 
 /// Buckets of the segment lookup of [`ModifiedWind`] per segment, on average
-/// (log-spaced nodes have equal segments in `xi`: one bucket start per
-/// segment or two, found in one step of the walk).
+/// (log-spaced nodes have equal segments in `xi`; a bucket of bits spans
+/// from half to twice its average in `xi` within an octave: one or two
+/// steps of the walk).
 const BUCKETS_PER_SEGMENT: usize = 4;
 
 /// `int_{xi_a}^{xi_b} sqrt(max(s2, 0)) dxi` for `s2` linear in `xi` from `s2a` to `s2b`.
@@ -236,17 +242,23 @@ impl ModifiedWind {
             })
             .collect();
         let root = s2.iter().map(|v| v.max(0.0).sqrt()).collect();
-        let span = xi[n - 1] - xi[0];
-        let buckets = (BUCKETS_PER_SEGMENT * (n - 1)).max(1);
-        let inv_bucket_width = if span > 0.0 {
-            buckets as f64 / span
+        // buckets of 2^shift bit patterns from z0 to the last node
+        let bits_z0 = z0.to_bits();
+        let z_last = if n > 1 {
+            heights[heights.len() - 1]
         } else {
-            0.0
+            z0
         };
-        let bucket_segment = (0..buckets)
+        let span_bits = z_last.to_bits() - bits_z0;
+        let target = (BUCKETS_PER_SEGMENT * (n - 1)).max(1) as u64;
+        let mut bucket_shift = 0;
+        while (span_bits >> bucket_shift) >= target {
+            bucket_shift += 1;
+        }
+        let bucket_segment = (0..=(span_bits >> bucket_shift))
             .map(|b| {
-                let left = xi[0] + b as f64 * span / buckets as f64;
-                xi.partition_point(|&x| x <= left).saturating_sub(1)
+                let lower = f64::from_bits(bits_z0 + (b << bucket_shift)).ln();
+                xi.partition_point(|&x| x <= lower).saturating_sub(1)
             })
             .collect();
         Ok(Self {
@@ -260,26 +272,29 @@ impl ModifiedWind {
             root,
             inv_kappa: 1.0 / kappa,
             bucket_segment,
-            inv_bucket_width,
+            bits_z0,
+            bucket_shift,
         })
     }
 
-    /// The segment `k` with `xi_k <= xi < xi_{k+1}` (the last node's index at
-    /// or beyond it, 0 at or below the first): the index
-    /// `partition_point(x <= xi) - 1` of a binary search, from the bucket
-    /// lookup and a walk of a step or two (tested against the search).
+    /// The segment `k` with `xi_k <= xi < xi_{k+1}` for `xi = ln z` (the
+    /// last node's index at or beyond it, 0 at or below the first): the
+    /// index `partition_point(x <= xi) - 1` of a binary search, from the
+    /// bucket of `z`'s bits and a walk of a step or two in `xi`. The walk
+    /// alone decides, so the result depends on `xi` only (`z` only guides
+    /// where it starts; tested against the search with wrong `z` too).
     #[inline]
-    fn segment(&self, xi: f64) -> usize {
+    fn segment(&self, z: f64, xi: f64) -> usize {
         let x = &self.xi;
         let n = x.len();
+        let b = (z.to_bits().saturating_sub(self.bits_z0) >> self.bucket_shift) as usize;
+        let mut k = self.bucket_segment[b.min(self.bucket_segment.len() - 1)];
         if xi >= x[n - 1] {
             return n - 1;
         }
         if xi <= x[0] {
             return 0;
         }
-        let b = ((xi - x[0]) * self.inv_bucket_width) as usize;
-        let mut k = self.bucket_segment[b.min(self.bucket_segment.len() - 1)];
         while k + 1 < n && x[k + 1] <= xi {
             k += 1;
         }
@@ -299,17 +314,18 @@ impl ModifiedWind {
         self.z0
     }
 
-    /// Index of the segment holding `xi` and `tau_f/rho_f` there (unclamped).
+    /// Index of the segment holding `xi = ln z` and `tau_f/rho_f` there (unclamped).
     #[inline]
-    fn locate(&self, xi: f64) -> (usize, f64) {
-        let k = self.segment(xi);
+    fn locate(&self, z: f64, xi: f64) -> (usize, f64) {
+        let k = self.segment(z, xi);
         // constant beyond the last node (slope 0 there)
         (k, self.s2[k] + (xi - self.xi[k]) * self.slope[k])
     }
 
     /// Fluid shear stress over density, `tau_f(z)/rho_f` \[m^2/s^2\], clamped at 0.
     pub fn fluid_stress_over_density(&self, z: f64) -> f64 {
-        self.locate(z.max(self.z0).ln()).1.max(0.0)
+        let z = z.max(self.z0);
+        self.locate(z, z.ln()).1.max(0.0)
     }
 }
 
@@ -320,7 +336,7 @@ impl WindProfile for ModifiedWind {
             return 0.0;
         }
         let xi = z.ln();
-        let (k, s2) = self.locate(xi);
+        let (k, s2) = self.locate(z, xi);
         let (s2a, a, dxi) = (self.s2[k], self.root[k], xi - self.xi[k]);
         let integral = if s2a >= 0.0 && s2 >= 0.0 {
             // segment_integral's first case, with the precomputed sqrt(s2a)
@@ -453,7 +469,10 @@ mod tests {
             }
             for xi in probes {
                 let search = w.xi.partition_point(|&x| x <= xi).saturating_sub(1);
-                assert_eq!(w.segment(xi), search, "xi = {xi}");
+                // the height itself, and hints far off it: the walk decides
+                for z in [xi.exp(), 0.5 * xi.exp(), 3.0 * xi.exp(), 0.0, 1e300] {
+                    assert_eq!(w.segment(z, xi), search, "xi = {xi}, z = {z:e}");
+                }
             }
         }
     }
