@@ -116,11 +116,24 @@ pub fn count(field: &str, n: usize, lo: usize, hi: usize) -> Valid {
 
 /// A grid axis: non-empty, finite, strictly increasing, every value in `[lo, hi]`.
 pub fn axis(field: &str, values: &[f64], lo: f64, hi: f64) -> Valid {
+    axis_of(field, values, |f, v| closed(f, v, lo, hi))
+}
+
+/// A grid axis whose values lie in `(lo, hi]` (e.g. impact speeds and
+/// angles, which must be `> 0`): as [`axis`], with every value's error
+/// stating that range.
+pub fn axis_left_open(field: &str, values: &[f64], lo: f64, hi: f64) -> Valid {
+    axis_of(field, values, |f, v| left_open(f, v, lo, hi))
+}
+
+/// Non-empty, strictly increasing, each value passing `check(name, value)`
+/// (`name` is `field[i]`).
+fn axis_of(field: &str, values: &[f64], check: impl Fn(&str, f64) -> Valid) -> Valid {
     if values.is_empty() {
         return Err(ConfigError::new(field, "[]", "a non-empty list"));
     }
     for (i, &v) in values.iter().enumerate() {
-        closed(&format!("{field}[{i}]"), v, lo, hi)?;
+        check(&format!("{field}[{i}]"), v)?;
         if i > 0 && v <= values[i - 1] {
             return Err(ConfigError::new(
                 format!("{field}[{i}]"),
@@ -135,6 +148,22 @@ pub fn axis(field: &str, values: &[f64], lo: f64, hi: f64) -> Valid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every value of a left-open axis is refused with the same range, the
+    /// one that holds: `table.angles = [0]` said "(0, 90]" and `[95]` said
+    /// "[0, 90]" when the two ends were checked by two functions.
+    #[test]
+    fn a_left_open_axis_states_one_range() {
+        for (values, at) in [(vec![0.0], 0), (vec![95.0], 0), (vec![10.0, 10.0], 1)] {
+            let e = axis_left_open("table.angles", &values, 0.0, 90.0).unwrap_err();
+            assert_eq!(e.field, format!("table.angles[{at}]"));
+            if at == 0 {
+                assert!(e.to_string().contains("(0, 90]"), "{e}");
+            }
+        }
+        axis_left_open("table.angles", &[1e-3, 90.0], 0.0, 90.0).unwrap();
+        assert!(axis_left_open("a", &[], 0.0, 1.0).is_err());
+    }
 
     /// Huge and tiny numbers are shown in scientific notation, the others
     /// as plain decimals (the value and the range of an error message).

@@ -1,7 +1,7 @@
 //! `[table]`: the grid of the splash table and how many DEM impacts fill it.
 
 use aeolian_core::ConfigError;
-use aeolian_core::validate::{self, Valid};
+use aeolian_core::validate;
 use serde::{Deserialize, Serialize};
 
 /// Largest impact speed the speed axis may hold, in units of `sqrt(g D)`
@@ -54,8 +54,8 @@ impl Default for TableConfig {
 impl TableConfig {
     /// Validate every field; errors name the field (`table.<name>[i]`).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        axis_open_below("table.speeds", &self.speeds, MAX_SPEED)?;
-        axis_open_below("table.angles", &self.angles, 90.0)?;
+        validate::axis_left_open("table.speeds", &self.speeds, 0.0, MAX_SPEED)?;
+        validate::axis_left_open("table.angles", &self.angles, 0.0, 90.0)?;
         validate::axis("table.shields", &self.shields, 0.0, MAX_SHIELDS)?;
         validate::count("table.realizations", self.realizations, 1, MAX_REALIZATIONS)?;
         validate::count("table.beds", self.beds, 1, self.realizations)?;
@@ -82,20 +82,6 @@ impl TableConfig {
     pub fn bed_of_realization(&self, r: usize) -> usize {
         r % self.beds
     }
-}
-
-/// An axis whose values must lie in `(0, hi]`: [`validate::axis`] on `[0, hi]`
-/// plus a strictly positive first value.
-fn axis_open_below(field: &str, values: &[f64], hi: f64) -> Valid {
-    validate::axis(field, values, 0.0, hi)?;
-    if values[0] <= 0.0 {
-        return Err(ConfigError::new(
-            format!("{field}[0]"),
-            values[0],
-            format!("(0, {hi}]"),
-        ));
-    }
-    Ok(())
 }
 
 #[cfg(test)]
