@@ -61,7 +61,7 @@ fn run_on_table_refused(table: &Path, needles: &[&str]) {
 #[test]
 fn numeric_flags_are_validated_like_config_keys() {
     // defect 1: NaN ran the whole study, then panicked; the rest were clamped
-    let cases: [(&[&str], &str); 13] = [
+    let cases: [(&[&str], &str); 14] = [
         (&["shields", "--speeds", "nan"], "--speeds[0]"),
         (&["shields", "--speeds=-5"], "--speeds[0]"),
         (&["shields", "--speeds", "10,1e9"], "--speeds[1]"),
@@ -78,6 +78,21 @@ fn numeric_flags_are_validated_like_config_keys() {
                 "hop", "--u-star", "0.4", "--speed", "1", "--angle", "40", "--spin", "inf",
             ],
             "--spin",
+        ),
+        // the ensemble's angles, 5 +- 15 deg, reach below the bed
+        (
+            &[
+                "hop",
+                "--u-star",
+                "0.4",
+                "--speed",
+                "1",
+                "--angle",
+                "5",
+                "--ensemble",
+                "10",
+            ],
+            "--angle",
         ),
         // 1e300 rad/s ended in a step-size underflow that named neither flag nor range
         (

@@ -105,6 +105,21 @@ impl HopArgs {
         )?;
         if let Some(n) = self.ensemble {
             validate::count("--ensemble", n, 1, MAX_ENSEMBLE)?;
+            // the drawn angles, --angle +- the half-width, stay in (0, 180)
+            let hw = tc.ensemble_angle_half_width_deg;
+            if !(self.angle - hw > 0.0 && self.angle + hw < 180.0) {
+                return Err(aeolian_core::ConfigError::new(
+                    "--angle",
+                    validate::number(self.angle),
+                    format!(
+                        "({}, {}) with --ensemble: the angles drawn, --angle +- \
+                         trajectory.ensemble_angle_half_width_deg = {}, must lie in (0, 180)",
+                        validate::number(hw),
+                        validate::number(180.0 - hw),
+                        validate::number(hw)
+                    ),
+                ));
+            }
             aeolian_core::memory::check(
                 "--ensemble",
                 &format!("{n} hops"),
