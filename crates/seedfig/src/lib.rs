@@ -301,34 +301,52 @@ impl Plan {
     /// Check every option before any work; the error names the option (as
     /// the command-line flag) and the allowed range.
     pub fn validate(&self) -> anyhow::Result<()> {
+        use aeolian_core::validate;
         let g = &self.grid;
-        if g.angles.is_empty() || g.speeds.is_empty() || g.shields.is_empty() {
-            anyhow::bail!("--angles, --speeds and --shields must not be empty");
-        }
-        if let Some(a) = g.angles.iter().find(|a| !(**a > 0.0 && **a <= 90.0)) {
-            anyhow::bail!("--angles: {a} is outside (0, 90] deg");
-        }
-        if let Some(v) = g.speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
-            anyhow::bail!("--speeds: {v} is outside (0, inf) u*");
-        }
-        if let Some(s) = g.shields.iter().find(|s| !(**s > 0.0 && **s <= 1.0)) {
-            anyhow::bail!("--shields: {s} is outside (0, 1] (V/u* needs u* > 0)");
-        }
-        if self.realizations == 0 || self.beds == 0 || self.trace_realizations == 0 {
-            anyhow::bail!("--realizations, --beds and --trace-realizations must be >= 1");
-        }
-        for (name, v) in [
-            ("--trace-interval", self.trace_interval),
-            ("--force-interval", self.force_interval),
-            ("--force-window", self.force_window),
+        for (name, values, hi) in [
+            ("--angles", &g.angles, 90.0),
+            ("--speeds", &g.speeds, MAX_SPEED_OVER_U_STAR),
+            ("--shields", &g.shields, MAX_SHIELDS),
         ] {
-            if !(v > 0.0 && v.is_finite()) {
-                anyhow::bail!("{name} must be > 0 sqrt(D/g), got {v}");
+            if values.is_empty() {
+                return Err(validate::ConfigError::new(name, "[]", "a non-empty list").into());
+            }
+            for (i, &v) in values.iter().enumerate() {
+                validate::left_open(&format!("{name}[{i}]"), v, 0.0, hi)?;
             }
         }
+        for (name, n) in [
+            ("--realizations", self.realizations),
+            ("--pdf-realizations", self.pdf_realizations),
+            ("--beds", self.beds),
+            ("--trace-realizations", self.trace_realizations),
+        ] {
+            validate::count(name, n, 1, MAX_RUNS_PER_CONDITION)?;
+        }
+        validate::positive("--trace-interval", self.trace_interval)?;
+        validate::positive("--force-window", self.force_window)?;
+        // at least one snapshot of fig. 3's contact forces in its window
+        validate::left_open(
+            "--force-interval",
+            self.force_interval,
+            0.0,
+            self.force_window,
+        )?;
         Ok(())
     }
 }
+
+/// Largest `--speeds` \[V/u*\]: the paper's grid is 5-15; at tau* = 1 (the
+/// largest `--shields`) 1000 u* is about 1300 sqrt(gD), beyond the splash
+/// table's 1000 sqrt(gD).
+pub const MAX_SPEED_OVER_U_STAR: f64 = 1000.0;
+/// Largest `--shields`: tau* = 1, far beyond the paper's 0.05 (sheet flow
+/// sets in near 0.1-1).
+pub const MAX_SHIELDS: f64 = 1.0;
+/// Largest number of impacts (or beds, or traced impacts) per condition,
+/// as `aeolian splash-validation --impacts`: 10^5 impacts of a condition
+/// are months of DEM on one core (docs/performance.md).
+pub const MAX_RUNS_PER_CONDITION: usize = 100_000;
 
 /// Mean of the finite values (NaN if none).
 pub fn finite_mean(x: impl Iterator<Item = f64>) -> f64 {
@@ -395,6 +413,30 @@ mod tests {
         let mut p = ok.clone();
         p.beds = 0;
         assert!(p.validate().unwrap_err().to_string().contains("--beds"));
+        // bounded above too, before any work: 10^8 impacts ran for years
+        let mut p = ok.clone();
+        p.pdf_realizations = 100_000_000;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("--pdf-realizations") && e.contains("100000]"),
+            "{e}"
+        );
+        let mut p = ok.clone();
+        p.grid.speeds = vec![5.0, 1e9];
+        assert!(
+            p.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("--speeds[1]")
+        );
+        let mut p = ok.clone();
+        p.force_interval = 1e300;
+        assert!(
+            p.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("--force-interval")
+        );
         let mut p = ok;
         p.force_window = f64::INFINITY;
         assert!(
