@@ -51,26 +51,15 @@ const SPEED_SWEEP_ANGLE: f64 = 10.0;
 const MAX_IMPACTS: usize = 100_000;
 
 fn check_args(a: &SplashValidationArgs) -> anyhow::Result<()> {
-    for &x in &a.angles {
-        if !(x > 0.0 && x <= 90.0) {
-            anyhow::bail!("--angles: {x} is outside (0, 90] deg");
-        }
+    use aeolian_core::validate;
+    for (i, &x) in a.angles.iter().enumerate() {
+        validate::left_open(&format!("--angles[{i}]"), x, 0.0, 90.0)?;
     }
-    for &v in &a.speeds {
-        if !(v.is_finite() && v > 0.0 && v <= 1000.0) {
-            anyhow::bail!("--speeds: {v} is outside (0, 1000] sqrt(gD)");
-        }
+    for (i, &v) in a.speeds.iter().enumerate() {
+        validate::left_open(&format!("--speeds[{i}]"), v, 0.0, splash::MAX_SPEED)?;
     }
-    if a.impacts == 0 || a.impacts > MAX_IMPACTS {
-        anyhow::bail!("--impacts: {} is outside [1, {MAX_IMPACTS}]", a.impacts);
-    }
-    if a.beds == 0 || a.beds > a.impacts {
-        anyhow::bail!(
-            "--beds: {} is outside [1, --impacts = {}]",
-            a.beds,
-            a.impacts
-        );
-    }
+    validate::count("--impacts", a.impacts, 1, MAX_IMPACTS)?;
+    validate::count("--beds", a.beds, 1, a.impacts)?;
     Ok(())
 }
 
