@@ -61,7 +61,7 @@ fn run_on_table_refused(table: &Path, needles: &[&str]) {
 #[test]
 fn numeric_flags_are_validated_like_config_keys() {
     // defect 1: NaN ran the whole study, then panicked; the rest were clamped
-    let cases: [(&[&str], &str); 14] = [
+    let cases: [(&[&str], &str); 15] = [
         (&["shields", "--speeds", "nan"], "--speeds[0]"),
         (&["shields", "--speeds=-5"], "--speeds[0]"),
         (&["shields", "--speeds", "10,1e9"], "--speeds[1]"),
@@ -116,6 +116,11 @@ fn numeric_flags_are_validated_like_config_keys() {
             "--ensemble",
         ),
         (&["impact", "--speed", "nan", "--angle", "10"], "--speed"),
+        // more beds than impacts: the extra beds were silently never prepared
+        (
+            &["impact", "--speed", "20", "--angle", "10", "--beds", "4"],
+            "--beds",
+        ),
         (
             &[
                 "impact",

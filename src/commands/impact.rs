@@ -30,7 +30,7 @@ pub struct ImpactArgs {
     /// Number of impacts (positions shifted along the bed, cycling over beds).
     #[arg(long, default_value_t = 1)]
     pub impacts: usize,
-    /// Number of independently prepared beds.
+    /// Number of independently prepared beds, at most --impacts.
     #[arg(long, default_value_t = 1)]
     pub beds: usize,
     /// Store positions and contact forces of the first impact every this many
@@ -49,7 +49,8 @@ impl ImpactArgs {
         validate::left_open("--angle", self.angle, 0.0, 90.0)?;
         validate::closed("--shields", self.shields, 0.0, 1.0)?;
         validate::count("--impacts", self.impacts, 1, splash::MAX_REALIZATIONS)?;
-        validate::count("--beds", self.beds, 1, splash::MAX_REALIZATIONS)?;
+        // the impacts cycle over the beds: a bed beyond --impacts would go unused
+        validate::count("--beds", self.beds, 1, self.impacts)?;
         if let Some(dt) = self.trace {
             validate::positive("--trace", dt)?;
             let snapshots = (cfg.dem.impact.duration / dt).ceil() + 1.0;
@@ -80,7 +81,7 @@ fn go<const D: usize>(cfg: &Config, common: &Common, a: &ImpactArgs) -> anyhow::
         &cfg.dem,
         p,
         cfg.seed,
-        a.beds.min(a.impacts),
+        a.beds,
         &[a.shields],
         cfg.dem.impact.control,
     )?;
