@@ -68,27 +68,25 @@ fn utf8<'a>(what: &str, p: &'a Path) -> Result<&'a str> {
 /// A value for an `#SBATCH` line: non-empty, from `allowed` characters.
 fn sbatch_value(option: &str, v: &str, allowed: fn(char) -> bool, example: &str) -> Result<()> {
     if v.is_empty() || !v.chars().all(allowed) {
-        return Err(SplashError::Invalid(format!(
-            "--{option} {v:?}: not a Slurm value (e.g. {example})"
-        )));
+        return Err(aeolian_core::ConfigError::new(
+            format!("--{option}"),
+            format!("{v:?}"),
+            format!("a Slurm value, e.g. {example}"),
+        )
+        .into());
     }
     Ok(())
 }
 
+/// Largest `--cpus-per-task`: far beyond the cores of today's compute nodes
+/// (a few hundred); a larger value is a typo, not a node.
+pub const MAX_CPUS_PER_TASK: usize = 1024;
+
 impl Job {
     /// Check every option before anything is written.
     pub fn validate(&self) -> Result<()> {
-        Shard::new(0, self.shards).map_err(|_| {
-            SplashError::Invalid(format!(
-                "--shards {}: allowed [1, {MAX_SHARDS}]",
-                self.shards
-            ))
-        })?;
-        if self.cpus_per_task == 0 {
-            return Err(SplashError::Invalid(
-                "--cpus-per-task 0: allowed >= 1".into(),
-            ));
-        }
+        aeolian_core::validate::count("--shards", self.shards, 1, MAX_SHARDS)?;
+        aeolian_core::validate::count("--cpus-per-task", self.cpus_per_task, 1, MAX_CPUS_PER_TASK)?;
         if let Some(p) = &self.partition {
             sbatch_value(
                 "partition",
@@ -397,6 +395,12 @@ mod tests {
         };
         bad(|j| j.shards = 0, "--shards");
         bad(|j| j.cpus_per_task = 0, "--cpus-per-task");
+        bad(|j| j.cpus_per_task = 100_000, "[1, 1024]");
+        // named as a flag with its range, not as "invalid splash data"
+        let mut j = job();
+        j.shards = 0;
+        let e = j.shards_script().unwrap_err().to_string();
+        assert!(e.starts_with("invalid value for `--shards`"), "{e}");
         bad(|j| j.time = Some("2h\n#SBATCH --x".into()), "--time");
         bad(|j| j.partition = Some("a b".into()), "--partition");
         bad(|j| j.mem = Some("lots".into()), "--mem");
