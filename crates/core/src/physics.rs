@@ -207,10 +207,6 @@ mod tests {
         assert!(p.validate().unwrap_err().field == "physics.grain_density");
     }
 
-    /// The planetary cases of the literature load; values beyond the
-    /// ranges are refused naming the field and the range, before a run
-    /// (a viscosity of 1e300 m^2/s used to end in a step-size underflow of
-    /// the trajectory integrator, without the field's name).
     /// The allowed ranges that `configs/default.toml` restates for its
     /// readers are the ones enforced here: each `key [lo, hi]` of its
     /// comment against the constant (a range changed in one place only
@@ -246,6 +242,10 @@ mod tests {
         }
     }
 
+    /// The planetary cases of the literature load; values beyond the
+    /// ranges are refused naming the field and the range, before a run
+    /// (a viscosity of 1e300 m^2/s used to end in a step-size underflow of
+    /// the trajectory integrator, without the field's name).
     #[test]
     fn planetary_physics_loads_and_the_ranges_are_enforced() {
         let mars = Physics {
