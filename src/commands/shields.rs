@@ -46,16 +46,9 @@ impl ShieldsArgs {
         for (i, &f) in self.frozen.iter().enumerate() {
             validate::closed(&format!("--frozen[{i}]"), f, 0.0, splash::MAX_SHIELDS)?;
         }
-        if self.speeds.is_empty() {
-            return Err(aeolian_core::ConfigError::new(
-                "--speeds",
-                "[]",
-                "a non-empty list",
-            ));
-        }
-        for (i, &v) in self.speeds.iter().enumerate() {
-            validate::left_open(&format!("--speeds[{i}]"), v, 0.0, splash::MAX_SPEED)?;
-        }
+        validate::list("--speeds", &self.speeds, |f, v| {
+            validate::left_open(f, v, 0.0, splash::MAX_SPEED)
+        })?;
         validate::left_open("--angle", self.angle, 0.0, 90.0)
     }
 }

@@ -126,8 +126,21 @@ pub fn axis_left_open(field: &str, values: &[f64], lo: f64, hi: f64) -> Valid {
     axis_of(field, values, |f, v| left_open(f, v, lo, hi))
 }
 
-/// Non-empty, strictly increasing, each value passing `check(name, value)`
-/// (`name` is `field[i]`).
+/// A list of values in any order: non-empty, each value passing
+/// `check(name, value)` with `name` = `field[i]` (e.g. `|f, v| left_open(f,
+/// v, 0.0, 90.0)`).
+pub fn list(field: &str, values: &[f64], check: impl Fn(&str, f64) -> Valid) -> Valid {
+    if values.is_empty() {
+        return Err(ConfigError::new(field, "[]", "a non-empty list"));
+    }
+    for (i, &v) in values.iter().enumerate() {
+        check(&format!("{field}[{i}]"), v)?;
+    }
+    Ok(())
+}
+
+/// [`list`], strictly increasing (each value checked for its range, then
+/// against the one before, so the first faulty value is the one named).
 fn axis_of(field: &str, values: &[f64], check: impl Fn(&str, f64) -> Valid) -> Valid {
     if values.is_empty() {
         return Err(ConfigError::new(field, "[]", "a non-empty list"));
@@ -163,6 +176,17 @@ mod tests {
         }
         axis_left_open("table.angles", &[1e-3, 90.0], 0.0, 90.0).unwrap();
         assert!(axis_left_open("a", &[], 0.0, 1.0).is_err());
+    }
+
+    /// A list may be in any order; it must not be empty, and the value
+    /// that fails is named by its index.
+    #[test]
+    fn a_list_names_the_failing_element() {
+        let check = |f: &str, v: f64| left_open(f, v, 0.0, 90.0);
+        list("--angles", &[20.0, 10.0], check).unwrap();
+        assert_eq!(list("--angles", &[], check).unwrap_err().field, "--angles");
+        let e = list("--angles", &[20.0, 95.0], check).unwrap_err();
+        assert_eq!(e.field, "--angles[1]");
     }
 
     /// Huge and tiny numbers are shown in scientific notation, the others

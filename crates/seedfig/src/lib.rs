@@ -308,12 +308,7 @@ impl Plan {
             ("--speeds", &g.speeds, MAX_SPEED_OVER_U_STAR),
             ("--shields", &g.shields, MAX_SHIELDS),
         ] {
-            if values.is_empty() {
-                return Err(validate::ConfigError::new(name, "[]", "a non-empty list").into());
-            }
-            for (i, &v) in values.iter().enumerate() {
-                validate::left_open(&format!("{name}[{i}]"), v, 0.0, hi)?;
-            }
+            validate::list(name, values, |f, v| validate::left_open(f, v, 0.0, hi))?;
         }
         for (name, n) in [
             ("--realizations", self.realizations),
