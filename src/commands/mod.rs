@@ -100,3 +100,14 @@ pub fn print_json(value: &serde_json::Value) {
         serde_json::to_string_pretty(value).expect("JSON values always serialise")
     );
 }
+
+/// `show(v)` for a finite `v`, else `undefined` (the text for a statistic
+/// without samples or without degrees of freedom), so that the printed
+/// summaries never show `NaN`.
+pub fn finite_or(v: f64, undefined: &str, show: impl Fn(f64) -> String) -> String {
+    if v.is_finite() {
+        show(v)
+    } else {
+        undefined.to_string()
+    }
+}

@@ -43,6 +43,7 @@ use clap::Args;
 use serde_json::json;
 use steady::{Problem, TransportLaw};
 
+use super::finite_or;
 use crate::Common;
 use crate::transport::{
     Transport, add_splash_uncertainty, converged, splash_function, transport, write_transport,
@@ -234,20 +235,27 @@ pub fn print_summary(tr: &Transport) {
             "{:>7.3} {:>11.4e} {:>10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9.4} {:>9} {:>9} {:>9.1}  {outcome}",
             s.u_star,
             s.transport_rate,
-            cell(tr.q_error(i), |v| format!("{v:.2e}")),
-            cell(s.mean_impact_speed, |v| format!("{v:.3}")),
-            cell(s.mean_impact_angle_deg, |v| format!("{v:.2}")),
-            cell(s.split.saltation_impact_speed, |v| format!("{v:.3}")),
-            cell(s.split.saltation_impact_angle_deg, |v| format!("{v:.2}")),
-            cell(100.0 * s.split.reptation_fraction, |v| format!("{v:.1}")),
-            s.bed_shields,
-            cell(
-                s.flux_efold.map_or(f64::NAN, |f| f.height * 1e3),
-                |v| format!("{v:.2}")
-            ),
-            cell(s.flux_height.map_or(f64::NAN, |h| h * 1e3), |v| format!(
+            finite_or(tr.q_error(i), "-", |v| format!("{v:.2e}")),
+            finite_or(s.mean_impact_speed, "-", |v| format!("{v:.3}")),
+            finite_or(s.mean_impact_angle_deg, "-", |v| format!("{v:.2}")),
+            finite_or(s.split.saltation_impact_speed, "-", |v| format!("{v:.3}")),
+            finite_or(s.split.saltation_impact_angle_deg, "-", |v| format!(
                 "{v:.2}"
             )),
+            finite_or(100.0 * s.split.reptation_fraction, "-", |v| format!(
+                "{v:.1}"
+            )),
+            s.bed_shields,
+            finite_or(
+                s.flux_efold.map_or(f64::NAN, |f| f.height * 1e3),
+                "-",
+                |v| format!("{v:.2}")
+            ),
+            finite_or(
+                s.flux_height.map_or(f64::NAN, |h| h * 1e3),
+                "-",
+                |v| format!("{v:.2}")
+            ),
             100.0 * s.splash_clamped as f64 / s.splash_queries.max(1) as f64,
         );
     }
@@ -284,11 +292,11 @@ pub fn print_summary(tr: &Transport) {
             } else {
                 String::new()
             },
-            if f.chi2_per_dof.is_finite() {
-                format!("{:.2}", f.chi2_per_dof)
-            } else {
-                "undefined: no degree of freedom left".to_string()
-            },
+            finite_or(
+                f.chi2_per_dof,
+                "undefined: no degree of freedom left",
+                |v| format!("{v:.2}")
+            ),
             f.points
         );
     }
@@ -473,17 +481,6 @@ fn plot_profiles(
 /// The flux axis of profiles.svg when no point has transport \[kg/m^2/s\]:
 /// the decades of measured saltation fluxes (Bagnold's traps to the bed).
 const EMPTY_FLUX_AXIS: (f64, f64) = (1e-4, 1.0);
-
-/// A cell of the summary table: `show(v)`, or `-` where the quantity is
-/// undefined at that point (a non-finite value, e.g. `Q_err` without
-/// transport), instead of `NaN`.
-fn cell(v: f64, show: impl Fn(f64) -> String) -> String {
-    if v.is_finite() {
-        show(v)
-    } else {
-        "-".to_string()
-    }
-}
 
 /// Heights plotted in profiles.svg: up to this multiple of the top of the fit range.
 const PROFILE_TOP_FACTOR: f64 = 1.5;

@@ -21,6 +21,7 @@ use anyhow::Context;
 use clap::Args;
 use serde_json::{Map, json};
 
+use super::finite_or;
 use crate::Common;
 
 #[derive(Debug, Clone, Args)]
@@ -124,11 +125,7 @@ pub fn run(common: &Common, a: &FitArgs) -> anyhow::Result<()> {
                 l.form.citation(),
                 "",
                 params.join(", "),
-                if l.chi2_per_dof.is_finite() {
-                    format!("{:.2}", l.chi2_per_dof)
-                } else {
-                    "undefined".to_string()
-                },
+                finite_or(l.chi2_per_dof, "undefined", |v| format!("{v:.2}")),
                 l.dof,
                 l.cells_used,
                 l.cells_skipped
