@@ -58,12 +58,15 @@ pub const MAX_POINTS_PER_STEP: usize = 1000;
 /// Largest `--speed` \[m/s\]: lift-off speeds of saltation are a few m/s
 /// on Earth and tens on Mars; 1000 m/s is beyond any splash.
 pub const MAX_LIFTOFF_SPEED: f64 = 1000.0;
-/// Largest `|--spin|` \[rad/s\] in units of `2 MAX_LIFTOFF_SPEED / D`: the
-/// spin at which the grain's surface moves at the largest lift-off speed
-/// accepted (for 250 um sand 8e6 rad/s, where measured spins of saltating
-/// grains are 100-1000 rev/s, below 1e4 rad/s: White & Schulz 1977, "Magnus
-/// effect in saltation", J. Fluid Mech. 81, 497-512).
-pub const MAX_SPIN_SURFACE_SPEED: f64 = MAX_LIFTOFF_SPEED;
+/// Largest `|--spin|` \[rad/s\] for grains of diameter `D` \[m\]:
+/// `2 MAX_LIFTOFF_SPEED / D`, the spin at which the grain's surface moves at
+/// the largest lift-off speed accepted (for 250 um sand 8e6 rad/s, where
+/// measured spins of saltating grains are 100-1000 rev/s, below 1e4 rad/s:
+/// White & Schulz 1977, "Magnus effect in saltation", J. Fluid Mech. 81,
+/// 497-512).
+pub fn max_spin(diameter: f64) -> f64 {
+    2.0 * MAX_LIFTOFF_SPEED / diameter
+}
 /// Largest `--ensemble` (the hops are kept in memory; 10^8 hops is ~10 GB).
 pub const MAX_ENSEMBLE: usize = 100_000_000;
 
@@ -84,8 +87,8 @@ impl HopArgs {
         )?;
         validate::left_open("--speed", self.speed, 0.0, MAX_LIFTOFF_SPEED)?;
         validate::open("--angle", self.angle, 0.0, 180.0)?;
-        let max_spin = 2.0 * MAX_SPIN_SURFACE_SPEED / physics.diameter;
-        validate::closed("--spin", self.spin, -max_spin, max_spin)?;
+        let max = max_spin(physics.diameter);
+        validate::closed("--spin", self.spin, -max, max)?;
         validate::count(
             "--points-per-step",
             self.points_per_step,
@@ -107,19 +110,15 @@ impl HopArgs {
             validate::count("--ensemble", n, 1, MAX_ENSEMBLE)?;
             // the drawn angles, --angle +- the half-width, stay in (0, 180)
             let hw = tc.ensemble_angle_half_width_deg;
-            if !(self.angle - hw > 0.0 && self.angle + hw < 180.0) {
-                return Err(aeolian_core::ConfigError::new(
-                    "--angle",
-                    validate::number(self.angle),
-                    format!(
-                        "({}, {}) with --ensemble: the angles drawn, --angle +- \
-                         trajectory.ensemble_angle_half_width_deg = {}, must lie in (0, 180)",
-                        validate::number(hw),
-                        validate::number(180.0 - hw),
-                        validate::number(hw)
-                    ),
-                ));
-            }
+            validate::open("--angle", self.angle, hw, 180.0 - hw).map_err(|mut e| {
+                e.allowed = format!(
+                    "{} with --ensemble: the angles drawn, --angle +- \
+                     trajectory.ensemble_angle_half_width_deg = {}, must lie in (0, 180)",
+                    e.allowed,
+                    validate::number(hw)
+                );
+                e
+            })?;
             aeolian_core::memory::check(
                 "--ensemble",
                 &format!("{n} hops"),
