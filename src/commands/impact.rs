@@ -171,11 +171,12 @@ fn go<const D: usize>(cfg: &Config, common: &Common, a: &ImpactArgs) -> anyhow::
 /// has too few samples to exist instead of printing `NaN`: no variance from
 /// one sample, no mean from none (e.g. no rebound among the impacts).
 fn mean_and_variance(mean: f64, var: f64, digits: usize, unit: &str) -> String {
-    match (mean.is_finite(), var.is_finite()) {
-        (true, true) => format!("{mean:.digits$}{unit} (var {var:.digits$})"),
-        (true, false) => format!("{mean:.digits$}{unit} (var undefined: one sample)"),
-        _ => "undefined (no sample)".to_string(),
-    }
+    super::finite_or(mean, "undefined (no sample)", |m| {
+        let var = super::finite_or(var, "var undefined: one sample", |v| {
+            format!("var {v:.digits$}")
+        });
+        format!("{m:.digits$}{unit} ({var})")
+    })
 }
 
 pub fn run(common: &Common, args: &ImpactArgs) -> anyhow::Result<()> {
