@@ -166,7 +166,6 @@ fn impact_json_contract() {
 fn one_impact_prints_no_nan() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("impact.h5");
-    let sets: Vec<&str> = TINY.to_vec();
     let o = aeolian(
         &[
             "impact",
@@ -179,7 +178,7 @@ fn one_impact_prints_no_nan() {
             "--out",
             out.to_str().unwrap(),
         ],
-        &sets,
+        TINY,
     );
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -41,15 +41,19 @@ fn bench(c: &mut Criterion) {
     // the constants of GrainDrag (private), for the SIMD replica of its Cheng branch
     let cheng_k = (CHENG_STOKES_CONSTANT / (p.diameter / p.viscosity)).powf(2.0 / 3.0);
     let k = DRAG_PREFACTOR * p.fluid_density / (p.grain_density * p.diameter);
+    // one stage of one hop, in the integrator's scalar code
+    let stage = |v: f64, z: f64| {
+        let w = [log_law(u_star, kappa, z0, z) - v, -0.3];
+        let a = drag.per_mass(w);
+        v * RELAX + a[0] * 1e-4
+    };
     let mut g = c.benchmark_group("stage chain x 4 lanes");
     g.bench_function("scalar f64, platform ln/exp", |b| {
         b.iter(|| {
             let (mut v, mut z) = ([0.8; 4], black_box(HEIGHTS));
             for _ in 0..ITERATIONS {
                 for (vl, zl) in v.iter_mut().zip(z.iter_mut()) {
-                    let w = [log_law(u_star, kappa, z0, *zl) - *vl, -0.3];
-                    let a = drag.per_mass(w);
-                    *vl = *vl * RELAX + a[0] * 1e-4;
+                    *vl = stage(*vl, *zl);
                     *zl *= CLIMB;
                 }
             }
@@ -82,11 +86,6 @@ fn bench(c: &mut Criterion) {
     // as one; the ratio 2 x one / two is how much of the stage time is
     // latency that a second hop could fill.
     let mut g = c.benchmark_group("stage chain, one or two hops");
-    let stage = |v: f64, z: f64| {
-        let w = [log_law(u_star, kappa, z0, z) - v, -0.3];
-        let a = drag.per_mass(w);
-        v * RELAX + a[0] * 1e-4
-    };
     g.bench_function("one chain", |b| {
         b.iter(|| {
             let (mut v, mut z) = (0.8, black_box(HEIGHTS[0]));
