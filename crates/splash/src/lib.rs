@@ -82,4 +82,4 @@ pub use store::{CellStore, LOCK_NAME, MANIFEST_NAME, Manifest};
 pub use synthetic::{
     ANDERSON_HAFF_REBOUND_MAX, ANDERSON_HAFF_REBOUND_RATE, EjectionLaw, ReboundLaw, SyntheticSplash,
 };
-pub use table::{ImpactView, Samples, SplashTable};
+pub use table::{ImpactView, Samples, SplashTable, dead_lowest_speed_row};

@@ -5,7 +5,7 @@ use aeolian_core::output::Provenance;
 use aeolian_core::validate;
 use rand::{Rng, RngExt};
 
-use crate::axes::{Axes, ClampCounter, ClampCounts, Corners};
+use crate::axes::{Axes, ClampCounter, ClampCounts, Corners, Side};
 use crate::error::{Result, SplashError};
 use crate::function::SplashFunction;
 use crate::record::{ImpactRecord, SplashDraw};
@@ -164,6 +164,9 @@ pub struct SplashTable {
     samples: Samples,
     provenance: Provenance,
     clamp: ClampCounter,
+    /// The lowest speed row is dead ([`dead_lowest_speed_row`]): a query
+    /// slower than it is answered exactly by it, not clamped.
+    dead_lowest_row: bool,
 }
 
 impl PartialEq for SplashTable {
@@ -177,6 +180,27 @@ impl PartialEq for SplashTable {
             && format!("{:?}", self.samples) == format!("{:?}", other.samples)
             && self.provenance == other.provenance
     }
+}
+
+/// Is the lowest speed row of the grid dead: in every one of its cells (every
+/// angle and Shields number), no impact gave a rebound or an ejectum?
+///
+/// A slower impact carries less energy than the row's, so it lifts off no
+/// more than the row: the row answers it exactly, and the table need not
+/// extend below it. Where the row's speed is below `sqrt(2 g h)`, `h` the
+/// lift-off rise (`sqrt(2) sqrt(g D)` for the default 1 D), no grain can rise
+/// a lift-off height on the impact's energy at all, so the measured zero is
+/// the energy bound and not a sampling accident (docs/model.md §1; the
+/// wind's own work on the bed is discounted by the control runs). A row with
+/// a single lift-off anywhere is not dead: below it the table is clamped.
+pub fn dead_lowest_speed_row(axes: &Axes, cells: &[CellStats]) -> bool {
+    let [_, na, nt] = axes.shape();
+    (0..na)
+        .flat_map(|j| (0..nt).map(move |k| (j, k)))
+        .all(|(j, k)| {
+            let c = &cells[axes.index(0, j, k)];
+            c.n_impacts > 0 && c.n_rebounds == 0 && c.n_ejecta == 0
+        })
 }
 
 /// Check that `axes` are usable grid axes (non-empty, finite, increasing).
@@ -243,6 +267,7 @@ impl SplashTable {
             )));
         }
         let moments = cells.iter().map(CellStats::moments).collect();
+        let dead_lowest_row = dead_lowest_speed_row(&axes, &cells);
         Ok(Self {
             axes,
             cells,
@@ -250,6 +275,7 @@ impl SplashTable {
             samples,
             provenance,
             clamp: ClampCounter::default(),
+            dead_lowest_row,
         })
     }
 
@@ -306,10 +332,22 @@ impl SplashTable {
         )
     }
 
-    /// The corners of a query, counted in the clamp counter.
+    /// Is the lowest speed row dead ([`dead_lowest_speed_row`])? Then a
+    /// query slower than that row is not counted as clamped.
+    pub fn lowest_speed_row_is_dead(&self) -> bool {
+        self.dead_lowest_row
+    }
+
+    /// The corners of a query, counted in the clamp counter. A query below
+    /// a dead lowest speed row is answered exactly by that row (no lift-off),
+    /// so its speed is not counted as clamped; the other axes are.
     fn counted_corners(&self, speed: f64, angle_deg: f64, shields: f64) -> Corners {
         let c = self.axes.corners(speed, angle_deg, shields);
-        self.clamp.record(&c);
+        let mut counted = c;
+        if self.dead_lowest_row && c.clamped[0] == Some(Side::Below) {
+            counted.clamped[0] = None;
+        }
+        self.clamp.record(&counted);
         c
     }
 

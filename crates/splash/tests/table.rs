@@ -93,6 +93,47 @@ fn outside_the_grid_is_clamped_and_counted() {
     assert_eq!(t.clamp_counts().queries, 0);
 }
 
+/// A table whose lowest speed row (every angle and Shields number) saw no
+/// lift-off, or saw one, for the dead-row rule.
+fn table_with_lowest_row(one_lift_off: bool) -> SplashTable {
+    let axes = Axes::new(vec![0.75, 10.0], vec![10.0, 40.0], vec![0.0, 0.05]);
+    let records: Vec<Vec<ImpactRecord>> = (0..axes.len())
+        .map(|c| {
+            let (v, _, _) = axes.node(c);
+            let rebound = (v > 1.0 || (one_lift_off && c == 3))
+                .then(|| velocity_from_speed_angle(0.5 * v, 30.0));
+            vec![
+                ImpactRecord {
+                    rebound,
+                    ejecta: vec![]
+                };
+                3
+            ]
+        })
+        .collect();
+    SplashTable::from_records(axes, &records, provenance("x")).unwrap()
+}
+
+/// Below a dead lowest speed row the answer is that row's (nothing lifts
+/// off), exactly: the speed is not counted as clamped; the other axes still
+/// are. One lift-off anywhere in the row makes it a clamp again.
+#[test]
+fn below_a_dead_lowest_row_is_exact_not_clamped() {
+    let dead = table_with_lowest_row(false);
+    assert!(dead.lowest_speed_row_is_dead());
+    assert_eq!(dead.moments(0.3, 20.0, 0.02).rebound_probability, 0.0);
+    assert_eq!(dead.clamp_counts().clamped, 0);
+    dead.moments(0.3, 60.0, 0.02);
+    let c = dead.clamp_counts();
+    assert_eq!((c.queries, c.clamped, c.speed, c.angle), (2, 1, [0, 0], [0, 1]));
+
+    let alive = table_with_lowest_row(true);
+    assert!(!alive.lowest_speed_row_is_dead());
+    alive.moments(0.3, 20.0, 0.02);
+    let c = alive.clamp_counts();
+    assert_eq!((c.clamped, c.speed), (1, [1, 0]));
+}
+
 /// `z`-score bound used by the sampler tests: with ~10 independent checks a
 /// true 5-sigma excursion has probability ~6e-6.
 const Z: f64 = 5.0;
