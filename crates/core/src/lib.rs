@@ -2,7 +2,7 @@
 //!
 //! The one place for what every stage of the pipeline shares:
 //!
-//! * [`physics`]: the physical inputs of MODEL.md §0 (grain diameter and
+//! * [`physics`]: the physical inputs of docs/model.md §0 (grain diameter and
 //!   density, fluid density and viscosity, gravity, von Kármán constant) and
 //!   the dimensionless groups derived from them (density ratio `s`, Shields
 //!   number `tau*`, buoyant gravity `g'`, added-mass inertia factor).

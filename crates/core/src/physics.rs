@@ -1,4 +1,4 @@
-//! Physical inputs and the dimensionless groups of MODEL.md §0.
+//! Physical inputs and the dimensionless groups of docs/model.md §0.
 //!
 //! All quantities are SI. The splash outcome depends only on the groups
 //! computed here (impact speed in units of `sqrt(g D)`, angle, Shields number,
@@ -52,7 +52,7 @@ pub const GRAVITY_RANGE: (f64, f64) = (1e-5, 1e2);
 /// grain bed is no longer a model of anything.
 pub const U_STAR_MAX: f64 = 100.0;
 
-/// Physical inputs (MODEL.md §0), section `[physics]` of a config.
+/// Physical inputs (docs/model.md §0), section `[physics]` of a config.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Physics {

@@ -8,7 +8,7 @@ use aeolian_core::{ConfigError, Physics};
 use serde::{Deserialize, Serialize};
 
 /// Smallest allowed number of time steps per binary contact duration
-/// (MODEL.md §1: the step is at most 1/20 of the contact duration).
+/// (docs/model.md §1.4: the step is at most 1/20 of the contact duration).
 pub const MIN_STEPS_PER_CONTACT: f64 = 20.0;
 
 /// Normal sub-models (`dem.normal`).
@@ -180,7 +180,7 @@ impl Default for BedConfig {
     }
 }
 
-/// `[dem.fluid]`: fluid forces on grains (MODEL.md §1).
+/// `[dem.fluid]`: fluid forces on grains (docs/model.md §1.6).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FluidConfig {

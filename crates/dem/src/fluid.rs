@@ -1,4 +1,4 @@
-//! Fluid forces on grains (MODEL.md §1; seed paper eq. 2-3).
+//! Fluid forces on grains (docs/model.md §1.6; seed paper eq. 2-3).
 //!
 //! * Grains in contact with others (the bed, and grains rolling on it) feel
 //!   the seed paper's drag along +x and lift along +z, evaluated with the

@@ -1,4 +1,4 @@
-//! # dem — the discrete-element splash model (MODEL.md §1)
+//! # dem — the discrete-element splash model (docs/model.md §1)
 //!
 //! Owns: the engine, split by data as rapier splits its own — per-grain
 //! state ([`grains`]), the broad phase (periodic cell grid, Verlet list and

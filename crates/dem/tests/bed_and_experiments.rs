@@ -291,7 +291,7 @@ fn shielding_factors_inside_a_run() {
     assert!(surface_mean > 2.0 * deep_mean);
     // with the default shielding radius (1.5 D between surfaces) the buried
     // grains are shielded: the deep grains carry < 2% of the surface grains'
-    // mean exposure (MODEL.md: "buried grains get zero automatically")
+    // mean exposure (docs/model.md §1.6: "buried grains get zero automatically")
     assert!(surface_mean > 0.1, "surface grains exposed: {surface_mean}");
     assert!(
         deep_mean < 0.02 * surface_mean,

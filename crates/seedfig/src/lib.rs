@@ -1,6 +1,6 @@
 //! # seedfig
 //!
-//! The seed paper's figures 1-7 (Mishima, Akiyama & Tsuchiya; MODEL.md §1)
+//! The seed paper's figures 1-7 (Mishima, Akiyama & Tsuchiya; docs/model.md §1)
 //! reproduced with the project's DEM, as one SVG per figure and all the data
 //! in one HDF5 file (docs/seed-reproduction.md). `aeolian seed-figures`
 //! parses its arguments into a [`Plan`], calls [`compute`], [`h5::write`]

@@ -34,7 +34,7 @@ pub struct TableConfig {
     /// in `[1, realizations]`.
     pub beds: usize,
     /// Also run each realization's bed without the impact (same duration) and
-    /// discount the grains the bed shear stress alone mobilizes (MODEL.md §1.2).
+    /// discount the grains the bed shear stress alone mobilizes (docs/model.md §1.2).
     pub control_runs: bool,
 }
 

@@ -2,7 +2,7 @@
 
 use crate::record::{ImpactRecord, lift_off_angle_deg, speed};
 
-/// Statistics of the impacts of one cell (MODEL.md §1.3).
+/// Statistics of the impacts of one cell (docs/model.md §1.3).
 ///
 /// Means are sample means; variances are unbiased sample variances
 /// (denominator `n - 1`). A statistic over an empty set (no rebound, no
@@ -218,7 +218,7 @@ pub const N_MOMENTS: usize = 11;
 impl Moments {
     /// Replacement capacity of one impact: expected grains leaving the bed,
     /// `P_reb + <N_ej>` \[-\]. At steady saltation its impact average is 1
-    /// (MODEL.md §3).
+    /// (docs/model.md §3.2).
     pub fn replacement(&self) -> f64 {
         self.rebound_probability + self.ejecta_mean
     }

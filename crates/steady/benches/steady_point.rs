@@ -1,4 +1,4 @@
-//! One steady-state point (MODEL.md §3) with the default `[steady]` and
+//! One steady-state point (docs/model.md §3) with the default `[steady]` and
 //! `[trajectory]` settings and the illustrative synthetic splash, at
 //! u* = 0.5 m/s: the cost of one point of `aeolian run`. Run with
 //! `cargo bench -p steady` (it replaces a wall-clock assertion that used to

@@ -70,7 +70,7 @@ pub const AVERAGE_BURN_IN: usize = 4;
 /// `steady.generations >= 7` with `steady.average_generations`.
 pub const AVERAGE_MIN_GENERATIONS: usize = 3;
 
-/// Section `[steady]` (MODEL.md §3). Every key is documented in
+/// Section `[steady]` (docs/model.md §3). Every key is documented in
 /// `configs/default.toml` and `docs/steady.md`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -83,7 +83,7 @@ pub struct SteadyConfig {
     /// tree ([`SteadyConfig::table_path`]).
     pub table: String,
     /// If set, every splash query uses this Shields number instead of the
-    /// bed's `tau*_b` (the frozen-`tau*` comparison of MODEL.md §3).
+    /// bed's `tau*_b` (the frozen-`tau*` comparison of docs/model.md §3.5).
     pub frozen_shields: Option<f64>,
     /// Lift-off samples per generation of the population.
     pub samples: usize,

@@ -1,4 +1,4 @@
-//! The coupled fixed point of MODEL.md §3.
+//! The coupled fixed point of docs/model.md §3.
 //!
 //! **Unknowns.** The lift-off rate `R` \[grains m^-2 s^-1\], the distribution
 //! of lift-off velocities (the *population*: `steady.samples` Monte Carlo

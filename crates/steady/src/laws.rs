@@ -1,5 +1,5 @@
 //! Classical saltation transport laws `Q(u*)` \[kg m^-1 s^-1\], for comparison
-//! with the coupled model on one plot (MODEL.md §3).
+//! with the coupled model on one plot (docs/model.md §3.6).
 //!
 //! `rho_f` is the fluid density, `g` gravity, `D` the grain diameter,
 //! `u*t` a threshold friction velocity (the impact threshold, in the modern

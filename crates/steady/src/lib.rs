@@ -1,4 +1,4 @@
-//! # steady — the coupled steady state of saltation (MODEL.md §3)
+//! # steady — the coupled steady state of saltation (docs/model.md §3)
 //!
 //! What this crate owns:
 //!

@@ -15,7 +15,7 @@ use crate::turbulence::{
 use crate::wind::NIKURADSE_DIAMETER_OVER_Z0;
 
 /// The seed paper's (constant) drag coefficient, `C_D = 0.4` (Mishima, Akiyama
-/// & Tsuchiya; MODEL.md §1).
+/// & Tsuchiya; docs/model.md §1.6).
 pub const SEED_PAPER_DRAG_COEFFICIENT: f64 = 0.4;
 
 /// Default relative tolerance of the Dormand-Prince 5(4) integrator: with
@@ -27,7 +27,7 @@ pub const DEFAULT_RTOL: f64 = 1e-6;
 /// accuracy of the state near the bed, where `z -> 0`.
 pub const DEFAULT_ATOL: f64 = 1e-9;
 
-/// Config section `[trajectory]` (MODEL.md §2).
+/// Config section `[trajectory]` (docs/model.md §2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrajectoryConfig {

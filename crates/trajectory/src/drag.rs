@@ -2,7 +2,7 @@
 //!
 //! The drag force on a grain of diameter `D` moving at `v` through fluid of
 //! velocity `u` is `F = (pi/8) rho_f D^2 C_D(Re) |u - v| (u - v)` with the
-//! particle Reynolds number `Re = |u - v| D / nu` (MODEL.md §2). Each law is a
+//! particle Reynolds number `Re = |u - v| D / nu` (docs/model.md §2.2). Each law is a
 //! plain function of `Re` below; [`Drag`] selects one from the config.
 
 use serde::{Deserialize, Serialize};

@@ -1,7 +1,7 @@
 //! One saltation hop: the equation of motion, its integration, and the hop's
 //! summary.
 //!
-//! **Equation of motion** (MODEL.md §2), per unit grain mass `m`, in the
+//! **Equation of motion** (docs/model.md §2.1), per unit grain mass `m`, in the
 //! vertical plane (x downwind, z up, bed at z = 0):
 //!
 //! `(1 + C_M/s) dv/dt = -g' z_hat + F_drag/m + F_Magnus/m`,

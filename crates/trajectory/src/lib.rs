@@ -1,4 +1,4 @@
-//! # trajectory: saltation hops of sand grains (MODEL.md §2)
+//! # trajectory: saltation hops of sand grains (docs/model.md §2)
 //!
 //! The second stage of the pipeline: **lift-off velocities in, hops and
 //! profiles out.**

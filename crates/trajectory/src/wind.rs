@@ -1,7 +1,7 @@
 //! Wind profiles `u(z)` over the bed (z = 0), behind one trait.
 //!
 //! * [`LogLaw`]: the clean-air law of the wall `u = (u*/kappa) ln(z/z0)`.
-//! * [`ModifiedWind`]: the wind as modified by the grains (MODEL.md §2-3),
+//! * [`ModifiedWind`]: the wind as modified by the grains (docs/model.md §2.3),
 //!   `du/dz = sqrt(tau_f(z)/rho_f) / (kappa z)` with
 //!   `tau_f = rho_f u*^2 - tau_g(z)` clamped at zero.
 //! * [`StillAir`], [`UniformWind`]: analytic test cases.
@@ -13,7 +13,7 @@ use crate::error::{TrajectoryError, check_non_negative, check_positive};
 
 /// `D / z0 = 30`: roughness length of a bed of grains of diameter `D`,
 /// `z0 = k_s / 30` with Nikuradse's sand roughness `k_s = D` (Bagnold 1941;
-/// MODEL.md §2).
+/// docs/model.md §2.3).
 pub const NIKURADSE_DIAMETER_OVER_Z0: f64 = 30.0;
 
 /// A horizontal wind `u(z)` \[m/s\] along +x at height `z` \[m\] above the bed.

@@ -1,4 +1,4 @@
-//! Damping calibration (MODEL.md §1): the normal dashpot is chosen so that a
+//! Damping calibration (docs/model.md §1.7): the normal dashpot is chosen so that a
 //! grain bouncing off a FIXED bed (bed grains held still) has restitution
 //! `dem.calibrate.target` (0.8 in the seed paper).
 //!

@@ -1,4 +1,4 @@
-//! The impact experiment (MODEL.md §1, experiment 2; seed figs. 2-7).
+//! The impact experiment (docs/model.md §1.2; seed figs. 2-7).
 //!
 //! An impactor meets the bed at speed `V` and angle `alpha` below horizontal,
 //! near a chosen point of the surface: by default it starts a hair before its

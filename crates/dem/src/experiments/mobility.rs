@@ -1,4 +1,4 @@
-//! The mobility experiment (MODEL.md §1, experiment 1; seed fig. 1).
+//! The mobility experiment (docs/model.md §1.1; seed fig. 1).
 //!
 //! A settled bed is put under the wind of Shields number `tau*` with no
 //! impact. A grain has left its pocket when it has moved more than

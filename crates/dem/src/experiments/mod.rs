@@ -1,4 +1,4 @@
-//! The DEM experiments of MODEL.md §1: fixed-bed restitution calibration,
+//! The DEM experiments of docs/model.md §1: fixed-bed restitution calibration,
 //! bed mobility under the wind, and impacts.
 
 pub mod calibrate;
