@@ -20,15 +20,15 @@ pub const DEFAULT_CONFIG: &str = include_str!("../configs/default.toml");
 pub struct Config {
     /// Master seed of every random stream of the run.
     pub seed: u64,
-    /// Physical inputs (MODEL.md §0).
+    /// Physical inputs (docs/model.md §0).
     pub physics: aeolian_core::Physics,
-    /// The DEM splash model (MODEL.md §1).
+    /// The DEM splash model (docs/model.md §1).
     pub dem: dem::DemConfig,
-    /// Saltation trajectories (MODEL.md §2).
+    /// Saltation trajectories (docs/model.md §2).
     pub trajectory: trajectory::TrajectoryConfig,
     /// The splash-function table build.
     pub table: splash::TableConfig,
-    /// The coupled steady state and its sweeps (MODEL.md §3).
+    /// The coupled steady state and its sweeps (docs/model.md §3).
     pub steady: steady::SteadyConfig,
 }
 

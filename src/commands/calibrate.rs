@@ -1,5 +1,5 @@
 //! `aeolian calibrate`: the fixed-bed restitution calibration of the normal
-//! dashpot (MODEL.md §1; the seed paper's choice of damping).
+//! dashpot (docs/model.md §1.7; the seed paper's choice of damping).
 //!
 //! One bed is prepared (bed 0 of the seed, as `aeolian bed --index 0`), held
 //! still, and hit by `dem.calibrate.impacts` impacts at `dem.calibrate.speed`

@@ -1,5 +1,5 @@
 //! `aeolian hop`: one saltation trajectory (or an ensemble) in the log-law
-//! wind of `--u-star` (MODEL.md §2; crate `trajectory`).
+//! wind of `--u-star` (docs/model.md §2; crate `trajectory`).
 //!
 //! One hop: prints a summary; `--json` prints `hop_length` \[m\], `hop_height`
 //! \[m\], `flight_time` \[s\], `impact_speed` \[m/s\], `impact_angle` \[deg below

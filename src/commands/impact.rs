@@ -1,5 +1,5 @@
 //! `aeolian impact`: one or many impacts at one condition, with the splash
-//! statistics of MODEL.md §1.3.
+//! statistics of docs/model.md §1.3.
 //!
 //! JSON keys: `impacts`, `rebound_probability`, `restitution_mean`,
 //! `rebound_angle_mean`, `ejecta_mean`, `ejecta_speed_mean`,

@@ -1,4 +1,4 @@
-//! `aeolian mobility`: the no-impact mobility experiment (MODEL.md §1,
+//! `aeolian mobility`: the no-impact mobility experiment (docs/model.md §1.1,
 //! experiment 1; seed fig. 1).
 //!
 //! `dem.mobility.beds` beds are prepared independently (bed `b` from the

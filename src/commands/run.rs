@@ -1,4 +1,4 @@
-//! `aeolian run` — the main job: the coupled steady state of MODEL.md §3 on
+//! `aeolian run` — the main job: the coupled steady state of docs/model.md §3 on
 //! the config's splash function (default: the shipped DEM table,
 //! `data/splash_table.h5`), over the u* sweep `steady.u_stars`: transport
 //! rate, thresholds, profiles; HDF5 + SVG plots (`transport_rate.svg` with

@@ -1,5 +1,5 @@
 //! `aeolian seed-figures`: the seed paper's figures 1-7 (Mishima, Akiyama &
-//! Tsuchiya; MODEL.md §1) from the project's DEM, as one SVG per figure and
+//! Tsuchiya; docs/model.md §1) from the project's DEM, as one SVG per figure and
 //! all the data in one HDF5 file (docs/seed-reproduction.md). The runs, the
 //! statistics, the file and the figures are the `seedfig` crate's; this
 //! command parses the options into a [`seedfig::Plan`] and prints.

@@ -1,4 +1,4 @@
-//! `aeolian shields` — the Shields-number sensitivity study (MODEL.md §3):
+//! `aeolian shields` — the Shields-number sensitivity study (docs/model.md §3.5):
 //! Q(u*) and the impact threshold with the full `tau*`-dependent splash
 //! function versus the same function frozen at `tau* = 0` (no fluid force on
 //! the bed, as in Werner & Haff 1988 and Anderson & Haff 1988) and at the
