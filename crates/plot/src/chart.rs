@@ -22,8 +22,13 @@ pub enum Draw {
 
 /// Stroke width of a line \[px\].
 pub const LINE_WIDTH: u32 = 2;
+/// Stroke width of an error bar \[px\].
+const ERROR_BAR_WIDTH: u32 = 1;
 /// Dash and gap lengths of a dashed line \[px\].
 const DASH: (u32, u32) = (6, 4);
+/// Where an error bar that reaches zero starts on a logarithmic axis, as a
+/// fraction of its point's value.
+pub const LOG_BAR_FLOOR: f64 = 0.1;
 /// Length of a line's sample in the legend \[px\].
 const LEGEND_LINE: i32 = 20;
 
@@ -38,6 +43,9 @@ pub struct Curve {
     /// Per point: a trustworthy value (e.g. a converged steady state)? Points
     /// flagged `false` are drawn as hollow markers and break the line.
     pub valid: Option<Vec<bool>>,
+    /// Per point: the standard error of `y`, drawn as a vertical bar
+    /// `y +- error` (`None`, or a non-finite entry: no bar).
+    pub errors: Option<Vec<f64>>,
 }
 
 impl Curve {
@@ -52,6 +60,7 @@ impl Curve {
             },
             color,
             valid: None,
+            errors: None,
         }
     }
 
@@ -90,6 +99,37 @@ impl Curve {
         }
         self.valid = Some(valid);
         self
+    }
+
+    /// Give each point a vertical error bar `y +- errors[i]` (same length as
+    /// the points; a non-finite entry draws none).
+    pub fn with_errors(mut self, errors: Vec<f64>) -> Self {
+        debug_assert_eq!(errors.len(), self.points.len());
+        self.errors = Some(errors);
+        self
+    }
+
+    /// The error bars `(x, y - e, y + e)` of the finite points with a finite
+    /// error `e > 0`. On a logarithmic y axis (`log_y`) a bar reaching zero
+    /// or below starts at [`LOG_BAR_FLOOR`] times the value instead.
+    pub fn error_bars(&self, log_y: bool) -> Vec<(f64, f64, f64)> {
+        let Some(errors) = &self.errors else {
+            return vec![];
+        };
+        self.points
+            .iter()
+            .zip(errors)
+            .filter(|((x, y), e)| x.is_finite() && y.is_finite() && e.is_finite() && **e > 0.0)
+            .map(|(&(x, y), &e)| {
+                let lo = y - e;
+                let lo = if log_y && lo <= 0.0 {
+                    y * LOG_BAR_FLOOR
+                } else {
+                    lo
+                };
+                (x, lo, y + e)
+            })
+            .collect()
     }
 
     /// The valid points split into runs between invalid or non-finite ones
@@ -339,6 +379,12 @@ where
                 }
             }
         }
+        let bars = c.error_bars(chart.y_scale.is_log());
+        if !bars.is_empty() {
+            ctx.draw_series(bars.into_iter().map(|(x, lo, hi)| {
+                PathElement::new(vec![(x, lo), (x, hi)], col.stroke_width(ERROR_BAR_WIDTH))
+            }))?;
+        }
         if !invalid.is_empty() {
             ctx.draw_series(
                 invalid
@@ -527,6 +573,24 @@ mod tests {
         );
         assert_eq!(invalid, vec![(2.0, 5.0)]);
         assert!(c.label.as_deref().unwrap().contains("not converged"));
+    }
+
+    #[test]
+    fn error_bars_span_y_plus_minus_the_error_and_skip_undefined_ones() {
+        let c = Curve::markers(
+            "q",
+            vec![(1.0, 2.0), (2.0, 1.0), (3.0, 4.0), (4.0, f64::NAN)],
+            PALETTE[0],
+        )
+        .with_errors(vec![0.5, 3.0, f64::NAN, 1.0]);
+        assert_eq!(c.error_bars(false), vec![(1.0, 1.5, 2.5), (2.0, -2.0, 4.0)]);
+        // on a log axis the bar through zero starts at a tenth of the value
+        assert_eq!(c.error_bars(true), vec![(1.0, 1.5, 2.5), (2.0, 0.1, 4.0)]);
+        assert!(
+            Curve::markers("q", vec![(1.0, 1.0)], PALETTE[0])
+                .error_bars(false)
+                .is_empty()
+        );
     }
 
     #[test]

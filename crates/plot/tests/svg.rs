@@ -29,6 +29,21 @@ fn read(p: &std::path::Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
+/// Each error bar is one more two-point path than the chart without them.
+#[test]
+fn error_bars_are_drawn_one_path_each() {
+    let dir = tempfile::tempdir().unwrap();
+    let data: Vec<(f64, f64)> = (1..5).map(|i| (i as f64, (i * i) as f64)).collect();
+    let plain = dir.path().join("plain.svg");
+    let bars = dir.path().join("bars.svg");
+    let curve = Curve::markers("data points", data, PALETTE[0]);
+    xy_chart(&plain, "t", "x", "y", &[curve.clone()], false).unwrap();
+    let with = curve.with_errors(vec![0.5, f64::NAN, 1.0, 2.0]);
+    xy_chart(&bars, "t", "x", "y", &[with], false).unwrap();
+    let paths = |p: &std::path::Path| count(&read(p), "polyline") + count(&read(p), "path");
+    assert_eq!(paths(&bars), paths(&plain) + 3);
+}
+
 #[test]
 fn chart_has_labels_lines_and_markers() {
     let dir = tempfile::tempdir().unwrap();
