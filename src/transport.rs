@@ -12,53 +12,28 @@ use crate::config::Config;
 
 pub use steady::config::resolve_table;
 
-/// The config keys a table's physics depends on, beyond `[physics]`: a
-/// table built for other grains, fluid or dimension is another model.
-const TABLE_PHYSICS_KEYS: [(&str, &str); 1] = [("dem", "dimension")];
-
-/// The keys of `[physics]` and [`TABLE_PHYSICS_KEYS`] whose values differ
-/// between the config the table at `path` was built with (its provenance)
-/// and `cfg`, as `key: table X, this run Y`.
+/// Why the table at `path` does not serve a run of `cfg`: its dimensionless
+/// groups (density ratio, Galileo number, DEM dimension; from the config in
+/// its provenance) against the run's, with the envelopes of
+/// [`splash::groups`]. Empty when it serves the run.
 pub fn table_mismatch(path: &Path, cfg: &Config) -> anyhow::Result<Vec<String>> {
     let f = hdf5::File::open(path).with_context(|| format!("opening {}", path.display()))?;
     let prov = aeolian_core::output::Provenance::read_hdf5(&f)
         .with_context(|| format!("reading the provenance of {}", path.display()))?;
-    let stored: toml::Table = prov
-        .config_toml
-        .parse()
-        .with_context(|| format!("parsing the config stored in {}", path.display()))?;
-    let current: toml::Table = cfg.to_toml().parse()?;
-    let section = |t: &toml::Table, s: &str| t.get(s).and_then(|v| v.as_table()).cloned();
-    let mut keys: Vec<(String, String)> = vec![];
-    if let Some(p) = section(&current, "physics") {
-        keys.extend(p.keys().map(|k| ("physics".to_string(), k.clone())));
-    }
-    keys.extend(
-        TABLE_PHYSICS_KEYS
-            .iter()
-            .map(|(s, k)| (s.to_string(), k.to_string())),
+    let table = splash::groups::Groups::of_provenance(&prov)
+        .with_context(|| format!("the groups of {}", path.display()))?;
+    let run = splash::groups::Groups::new(
+        &cfg.physics,
+        cfg.dem.dimension as u64,
+        table.drag_coefficient,
     );
-    let show = |v: Option<&toml::Value>| v.map(|v| v.to_string()).unwrap_or("(absent)".into());
-    Ok(keys
-        .iter()
-        .filter_map(|(s, k)| {
-            let a = section(&stored, s).and_then(|t| t.get(k).cloned());
-            let b = section(&current, s).and_then(|t| t.get(k).cloned());
-            (a != b).then(|| {
-                format!(
-                    "{s}.{k}: table {}, this run {}",
-                    show(a.as_ref()),
-                    show(b.as_ref())
-                )
-            })
-        })
-        .collect())
+    Ok(table.mismatches(&run))
 }
 
 /// The splash function `[steady]` selects, with a clear error when the table
-/// file is missing, and a refusal when the table was built for other physics
-/// (`[physics]`, `dem.dimension`) than `cfg`'s, unless `allow_mismatch` (then
-/// a warning on stderr).
+/// file is missing, and a refusal when the table does not serve `cfg`'s
+/// grains, fluid and DEM dimension ([`table_mismatch`]), unless
+/// `allow_mismatch` (then a warning on stderr).
 pub fn splash_function(
     cfg: &Config,
     allow_mismatch: bool,
@@ -76,7 +51,7 @@ pub fn splash_function(
         let diff = table_mismatch(&p, cfg)?;
         if !diff.is_empty() {
             let msg = format!(
-                "splash table {} was built for other physics than this run: {}",
+                "splash table {} does not serve this run's grains and fluid: {}",
                 p.display(),
                 diff.join("; ")
             );

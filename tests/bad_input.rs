@@ -305,9 +305,9 @@ fn a_table_for_other_physics_is_refused_unless_allowed() {
     refused(
         &a,
         &[
-            "physics.diameter",
-            "table 0.00025",
-            "this run 0.0005",
+            "Galileo number",
+            "this run 108.56",
+            "allowed: [17.84, 77.68]",
             "--allow-table-mismatch",
         ],
     );

@@ -50,6 +50,7 @@ mod config;
 mod error;
 pub mod fit;
 mod function;
+pub mod groups;
 mod hdf5io;
 mod literature;
 pub mod measured;
@@ -58,6 +59,7 @@ mod shard;
 pub mod slurm;
 mod stats;
 mod store;
+mod storedir;
 mod synthetic;
 mod table;
 
