@@ -283,6 +283,24 @@ const STAT_FIELDS: [StatField; 11] = [
 ];
 
 impl SplashTable {
+    /// The group `/groups`: the dimensionless groups the table was built at
+    /// ([`crate::groups`]: density ratio, Galileo number, DEM dimension and
+    /// in-flight drag coefficient), from the config in its provenance, for
+    /// the reader; `aeolian run` derives them from the provenance itself, so
+    /// a table without the group (or whose provenance holds no full config)
+    /// is read the same.
+    fn write_groups(&self, f: &File) -> hdf5::Result<()> {
+        let Ok(g) = crate::groups::Groups::of_provenance(self.provenance()) else {
+            return Ok(());
+        };
+        let grp = h5::group(f, "groups")?;
+        h5::attr(&grp, "density_ratio", &g.density_ratio)?;
+        h5::attr(&grp, "galileo_number", &g.galileo_number)?;
+        h5::attr(&grp, "dimension", &g.dimension)?;
+        h5::attr(&grp, "drag_coefficient", &g.drag_coefficient)?;
+        Ok(())
+    }
+
     /// Write the table to `path` (layout: docs/hdf5.md), atomically, through
     /// the project's HDF5 module (format attributes, provenance, dimension
     /// scales, equal content giving equal bytes).
@@ -311,6 +329,7 @@ impl SplashTable {
     }
 
     fn write_into(&self, f: &File) -> hdf5::Result<()> {
+        self.write_groups(f)?;
         let ax = self.axes();
         let st = h5::group(f, "stats")?;
         let speed = h5::coordinate(
