@@ -355,7 +355,8 @@ pub fn plot_transport(
                 .collect(),
             PALETTE[0],
         )
-        .flagged(tr.states.iter().map(converged).collect()),
+        .flagged(tr.states.iter().map(converged).collect())
+        .with_errors((0..tr.states.len()).map(|i| tr.q_error(i)).collect()),
     ];
     for (k, law) in TransportLaw::ALL.iter().enumerate() {
         curves.push(Curve::line(

@@ -5,7 +5,10 @@
 //! other fixed values of `--frozen`; and the splash quantities versus `tau*`.
 //!
 //! JSON keys: `variants` (list of `{name, frozen_shields,
-//! frozen_outside_table_axis, impact_threshold, u_star, Q, converged}`), `splash_vs_shields` (`{shields, speeds, angle,
+//! frozen_outside_table_axis, impact_threshold, impact_threshold_error, u_star,
+//! Q, Q_error, converged}`; an error is the trajectory-sampling error and, with
+//! `steady.splash_replicas` > 0, the table bootstrap's, in quadrature; null
+//! where undefined), `splash_vs_shields` (`{shields, speeds, angle,
 //! replacement, ejecta_mean, rebound_probability, ejection_speed_mean}`),
 //! `seconds`, `files`.
 
@@ -100,7 +103,8 @@ pub fn run(common: &Common, a: &ShieldsArgs) -> anyhow::Result<()> {
             splash: splash.as_ref(),
             seed: cfg.seed,
         };
-        let tr = transport(&problem, &u_stars, || bar.inc(1))?;
+        let mut tr = transport(&problem, &u_stars, || bar.inc(1))?;
+        crate::transport::add_splash_uncertainty(&cfg, &problem, &mut tr)?;
         super::run::warn_states(&tr);
         results.push((name.clone(), *frozen, tr));
     }
@@ -199,6 +203,7 @@ pub fn run(common: &Common, a: &ShieldsArgs) -> anyhow::Result<()> {
                 PALETTE[k % PALETTE.len()],
             )
             .flagged(tr.states.iter().map(converged).collect())
+            .with_errors((0..tr.states.len()).map(|i| tr.q_error(i)).collect())
         })
         .collect();
     xy_chart(
@@ -260,6 +265,8 @@ pub fn run(common: &Common, a: &ShieldsArgs) -> anyhow::Result<()> {
                 "impact_threshold": tr.threshold.as_ref().map(|t| t.u_star),
                 "u_star": tr.states.iter().map(|s| s.u_star).collect::<Vec<_>>(),
                 "Q": tr.states.iter().map(|s| s.transport_rate).collect::<Vec<_>>(),
+                "Q_error": (0..tr.states.len()).map(|i| tr.q_error(i)).collect::<Vec<_>>(),
+                "impact_threshold_error": tr.threshold.as_ref().map(|_| tr.threshold_uncertainty()),
                 "converged": tr.states.iter().map(converged).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
             "splash_vs_shields": {
