@@ -8,8 +8,10 @@
 //! not, for any thread count.
 //!
 //! * `aeolian table [--resume] [--cells-dir DIR]`: every cell, into
-//!   `<out>.cells/`, then the table at `--out` (atomically); the cell store is
-//!   removed after the table is written.
+//!   `<out>.cells/` (a `--cells-dir` must be new, empty or a cell store: a
+//!   directory of other files is refused untouched), then the table at
+//!   `--out` (atomically); then the store's files are removed, and the
+//!   directory if that empties it.
 //! * `aeolian table --shard K/N [--resume]`: only the cells `c % N == K`, into
 //!   the store `<out>.shard-K-of-N.cells/` (kept).
 //! * `aeolian table merge --out FILE STORE...`: the table from the stores of
@@ -168,6 +170,12 @@ fn build<const D: usize>(cfg: &Config, common: &Common, a: &BuildArgs) -> anyhow
             "{what}: {} of {} cells x {} impacts ({} cells resumed) in {secs:.1} s ({rate:.2} impacts/s)",
             r.cells, r.grid_cells, cfg.table.realizations, r.resumed_cells
         );
+        if let Some(d) = &r.kept_dir {
+            println!(
+                "cell store removed; its directory {} is kept for the other files it holds",
+                d.display()
+            );
+        }
         match (&r.table, &r.store) {
             (Some(f), _) => println!("written to {}", f.display()),
             (None, Some(s)) => println!(

@@ -13,6 +13,10 @@
 //! * [`output`]: atomic, exclusive file writes (unique temporary file +
 //!   rename, a lock per output path) and run provenance (crate version, git
 //!   commit, ISO 8601 time).
+//! * [`input`]: user-named input files read only when they are regular
+//!   files, text only up to a size cap.
+//! * [`lock`]: advisory locks that record and name their holder (a result,
+//!   a directory of results, a cell store).
 //! * [`h5`]: the one HDF5 writing module: format attributes, provenance,
 //!   byte-reproducible files, netCDF-4 dimension scales, units.
 //! * [`memory`]: size estimates checked against the machine's memory before
@@ -21,6 +25,8 @@
 //! It owns no model: no contact law, no wind, no splash statistics.
 
 pub mod h5;
+pub mod input;
+pub mod lock;
 pub mod memory;
 pub mod output;
 pub mod physics;

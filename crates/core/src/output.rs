@@ -7,28 +7,27 @@
 //! never share a temporary file.
 //!
 //! Concurrent writers of one path are refused, not interleaved: a writer holds
-//! an advisory lock ([`OutputLock`], `fd-lock`) on a hidden sibling
+//! an advisory lock ([`OutputLock`], [`crate::lock`]) on a hidden sibling
 //! `.<name>.lock` for as long as it writes, and a second writer gets an error
-//! naming the path. [`check_output_path`] lets a command refuse an unusable
+//! naming the path and the process that holds it. [`check_output_path`] lets a command refuse an unusable
 //! output path before its work starts.
 
-use std::collections::HashSet;
-use std::fs::File;
 use std::io;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+
+pub use crate::lock::OutputLock;
 
 /// Permissions of a finished result file (`rw-r--r--`; the temporary file is
 /// created `rw-------`).
 const RESULT_MODE: u32 = 0o644;
 
 /// `err` with `path` and what was being done in its message.
-fn with_path(err: io::Error, what: &str, path: &Path) -> io::Error {
+pub(crate) fn with_path(err: io::Error, what: &str, path: &Path) -> io::Error {
     io::Error::new(err.kind(), format!("{what} {}: {err}", path.display()))
 }
 
 /// The directory `path` is written into (`.` for a bare file name).
-fn parent_dir(path: &Path) -> PathBuf {
+pub(crate) fn parent_dir(path: &Path) -> PathBuf {
     match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -75,131 +74,6 @@ pub fn check_output_dir(dir: &Path) -> io::Result<()> {
         .tempfile_in(dir)
         .map(drop)
         .map_err(|e| with_path(e, "cannot write into", dir))
-}
-
-/// Lock files this process holds (a process never refuses itself: an outer
-/// [`OutputLock`] held over a whole build covers the writes inside it).
-static HELD: Mutex<Option<HashSet<PathBuf>>> = Mutex::new(None);
-
-fn held() -> std::sync::MutexGuard<'static, Option<HashSet<PathBuf>>> {
-    HELD.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// Exclusive right to write `path`: an advisory write lock (`flock`, through
-/// `fd-lock`) on the hidden sibling `.<name>.lock`, removed on drop. A second
-/// process asking for it gets an error that names `path`.
-///
-/// Protocol: open-or-create the lock file, take the lock without waiting,
-/// then check that the lock file on disk is still the one locked (a holder
-/// that finished may have removed it in between); the holder removes the lock
-/// file before it unlocks.
-#[derive(Debug)]
-pub struct OutputLock {
-    lock_path: PathBuf,
-    /// `Some` when this guard owns the lock; `None` when an outer guard of
-    /// this process already holds it.
-    file: Option<fd_lock::RwLock<File>>,
-}
-
-impl OutputLock {
-    /// The lock file of `path`: `.<name>.lock` in its directory.
-    pub fn lock_path(path: &Path) -> PathBuf {
-        let dir = parent_dir(path);
-        let dir = dir.canonicalize().unwrap_or(dir);
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "output".to_string());
-        dir.join(format!(".{name}.lock"))
-    }
-
-    /// Take the lock of `path` or refuse at once.
-    pub fn acquire(path: &Path) -> io::Result<Self> {
-        let dir = parent_dir(path);
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| with_path(e, "cannot create the directory", &dir))?;
-        let lock_path = Self::lock_path(path);
-        if held().get_or_insert_with(HashSet::new).contains(&lock_path) {
-            return Ok(Self {
-                lock_path,
-                file: None,
-            });
-        }
-        let busy = || {
-            io::Error::new(
-                io::ErrorKind::WouldBlock,
-                format!(
-                    "{} is being written by another process (lock {}); refusing a second writer",
-                    path.display(),
-                    lock_path.display()
-                ),
-            )
-        };
-        for _attempt in 0..8 {
-            let file = std::fs::OpenOptions::new()
-                .create(true)
-                .truncate(false)
-                .write(true)
-                .open(&lock_path)
-                .map_err(|e| with_path(e, "cannot create the lock file", &lock_path))?;
-            let id = file_id(&file);
-            let mut lock = fd_lock::RwLock::new(file);
-            match lock.try_write() {
-                // The flock lives as long as the file descriptor: the guard
-                // is forgotten and the lock released when `lock` is dropped.
-                Ok(guard) => std::mem::forget(guard),
-                Err(e) if e.kind() == io::ErrorKind::WouldBlock => return Err(busy()),
-                Err(e) => return Err(with_path(e, "cannot lock", &lock_path)),
-            }
-            if id.is_some() && id == path_id(&lock_path) {
-                held()
-                    .get_or_insert_with(HashSet::new)
-                    .insert(lock_path.clone());
-                return Ok(Self {
-                    lock_path,
-                    file: Some(lock),
-                });
-            }
-            // the previous holder removed the file after we opened it: retry
-        }
-        Err(busy())
-    }
-}
-
-/// (device, inode) of an open file.
-#[cfg(unix)]
-fn file_id(f: &File) -> Option<(u64, u64)> {
-    use std::os::unix::fs::MetadataExt;
-    f.metadata().ok().map(|m| (m.dev(), m.ino()))
-}
-
-/// (device, inode) of the file at `path`.
-#[cfg(unix)]
-fn path_id(path: &Path) -> Option<(u64, u64)> {
-    use std::os::unix::fs::MetadataExt;
-    std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
-}
-
-#[cfg(not(unix))]
-fn file_id(_: &File) -> Option<(u64, u64)> {
-    Some((0, 0))
-}
-
-#[cfg(not(unix))]
-fn path_id(path: &Path) -> Option<(u64, u64)> {
-    path.exists().then_some((0, 0))
-}
-
-impl Drop for OutputLock {
-    fn drop(&mut self) {
-        if let Some(file) = self.file.take() {
-            let _ = std::fs::remove_file(&self.lock_path);
-            held()
-                .get_or_insert_with(HashSet::new)
-                .remove(&self.lock_path);
-            drop(file);
-        }
-    }
 }
 
 /// Write a file atomically and exclusively: lock `path` ([`OutputLock`]),
@@ -414,7 +288,7 @@ mod tests {
         // second process: flock locks conflict between descriptions.
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("b.h5");
-        let other = File::create(OutputLock::lock_path(&p)).unwrap();
+        let other = std::fs::File::create(OutputLock::lock_path(&p)).unwrap();
         let mut other = fd_lock::RwLock::new(other);
         let _g = other.try_write().unwrap();
         let e = write_text_atomically(&p, "x").unwrap_err();

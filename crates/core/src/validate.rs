@@ -44,6 +44,18 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// `text` as a message echoes it: whole up to `max` characters, else its
+/// first `max` characters, an ellipsis and the length, so that a value of
+/// 100 000 digits does not fill the terminal.
+pub fn shorten(text: &str, max: usize) -> String {
+    let n = text.chars().count();
+    if n <= max {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(max).collect();
+    format!("{head}... ({n} characters)")
+}
+
 /// `v` finite and `> 0`.
 pub fn positive(field: &str, v: f64) -> Valid {
     if v.is_finite() && v > 0.0 {
@@ -161,6 +173,13 @@ fn axis_of(field: &str, values: &[f64], check: impl Fn(&str, f64) -> Valid) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_text_is_shortened_with_its_length() {
+        assert_eq!(shorten("abc", 3), "abc");
+        let long = "9".repeat(100_000);
+        assert_eq!(shorten(&long, 5), "99999... (100000 characters)");
+    }
 
     /// Every value of a left-open axis is refused with the same range, the
     /// one that holds: `table.angles = [0]` said "(0, 90]" and `[95]` said

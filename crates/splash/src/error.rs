@@ -49,14 +49,50 @@ pub enum SplashError {
         path: std::path::PathBuf,
         error: std::io::Error,
     },
-    /// Another build holds the lock of a cell store.
+    /// Another build holds the lock of a cell store: it is running now.
     #[error(
-        "the cell store {} is in use by another build (it holds {}/lock); \
+        "the cell store {} is in use by another build, running now ({holder}; it holds {}/lock); \
          wait for that build to end or stop it, then retry",
         dir.display(),
         dir.display()
     )]
-    StoreBusy { dir: std::path::PathBuf },
+    StoreBusy {
+        dir: std::path::PathBuf,
+        /// The process holding the lock, as it recorded itself.
+        holder: String,
+    },
+    /// A directory given as a cell store that a build may not adopt (it is
+    /// not a directory, or it holds files of its own and no manifest).
+    #[error(
+        "cell directory {} is not a cell store: {what}; a build adopts only a new or empty \
+         directory or a cell store, so nothing in it was touched: give --cells-dir a new or \
+         empty directory",
+        dir.display()
+    )]
+    ForeignDir {
+        dir: std::path::PathBuf,
+        /// What it is or holds.
+        what: String,
+    },
+    /// A build without `--resume` found the store of an earlier build.
+    #[error(
+        "cell directory {} holds the cells of an earlier build that is not running (its \
+         manifest.h5): pass --resume to continue it, or delete the directory to start afresh",
+        dir.display()
+    )]
+    EarlierBuild { dir: std::path::PathBuf },
+    /// Finished cell files of a store that cannot be used.
+    #[error(
+        "{count} finished cell files of the store {} cannot be used: {cells}; delete them, \
+         and --resume simulates those cells again",
+        dir.display()
+    )]
+    BadCells {
+        dir: std::path::PathBuf,
+        count: usize,
+        /// The files, each with what is wrong (the first few).
+        cells: String,
+    },
     /// A merge found a store of another build.
     #[error(
         "cannot merge {}: it is a store of another build than {} ({differences}); \

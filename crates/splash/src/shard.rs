@@ -239,7 +239,8 @@ impl Status {
 }
 
 /// Open every store for reading and check that they belong to one build (same
-/// provenance except the creation time, same grid). The first store is the
+/// provenance except the creation time, same grid) and that their finished
+/// cells are sound ([`CellStore::verify`]). The first store is the
 /// reference.
 fn open_all(dirs: &[PathBuf]) -> Result<Vec<CellStore>> {
     let Some(first) = dirs.first() else {
@@ -253,6 +254,9 @@ fn open_all(dirs: &[PathBuf]) -> Result<Vec<CellStore>> {
         stores.push(s);
     }
     stores.insert(0, reference);
+    for s in &stores {
+        s.verify()?;
+    }
     Ok(stores)
 }
 

@@ -6,8 +6,13 @@
 //! atomically, so a file that exists is complete; it carries the build's
 //! provenance too, so that a merge recognises a cell of another build) and
 //! `lock`, which a writing build holds locked (an exclusive `flock`, released
-//! by the kernel when the process ends, however it ends): a second writer
-//! is refused with [`SplashError::StoreBusy`] instead of interleaving.
+//! by the kernel when the process ends, however it ends; the holder records
+//! itself in it): a second writer is refused with [`SplashError::StoreBusy`],
+//! naming the running build, instead of interleaving.
+//!
+//! A store adopts an existing directory only when it is empty or holds a
+//! manifest, and removing a store ([`CellStore::remove`]) deletes only the
+//! files a store writes, then the directory if it is empty.
 //!
 //! A resumed build ([`CellStore::open_shard`] on an existing directory) must
 //! have the same config text, seed, crate version, git commit, grid and shard
@@ -21,6 +26,7 @@
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
+use aeolian_core::lock;
 use aeolian_core::output::Provenance;
 use fd_lock::RwLock;
 use rayon::prelude::*;
@@ -30,13 +36,20 @@ use crate::error::{Result, SplashError};
 pub use crate::hdf5io::Manifest;
 use crate::hdf5io::{CellFile, read_manifest, write_manifest};
 use crate::record::ImpactRecord;
-use crate::shard::{ProvenanceDiff, Shard, describe_cells};
+use crate::shard::{ProvenanceDiff, Shard, describe_cell, describe_cells};
+use crate::storedir::{DirState, classify, is_store_file};
 use crate::table::SplashTable;
 
 /// File name of the manifest inside a build directory.
 pub const MANIFEST_NAME: &str = "manifest.h5";
 /// File name of the lock file inside a build directory.
 pub const LOCK_NAME: &str = "lock";
+
+/// At most this many damaged cell files are named in a refusal.
+const MAX_BAD_LISTED: usize = 8;
+
+/// At most this many characters of what is wrong with one cell file.
+const MAX_PROBLEM_CHARS: usize = 160;
 
 /// The persisted cells of one table build (or of one shard of it).
 #[derive(Debug)]
@@ -58,7 +71,7 @@ fn at(path: &Path) -> impl FnOnce(std::io::Error) -> SplashError + '_ {
 }
 
 /// Take the exclusive lock of the store `dir`, or refuse if another build
-/// holds it.
+/// holds it (naming that build).
 fn lock_exclusive(dir: &Path) -> Result<RwLock<File>> {
     let path = dir.join(LOCK_NAME);
     let file = File::options()
@@ -67,25 +80,34 @@ fn lock_exclusive(dir: &Path) -> Result<RwLock<File>> {
         .write(true)
         .open(&path)
         .map_err(at(&path))?;
-    let mut lock = RwLock::new(file);
-    match lock.try_write() {
-        // Keep the lock for the life of the file (flock semantics: it is
-        // released when the descriptor closes, i.e. when the store drops).
-        Ok(guard) => std::mem::forget(guard),
-        Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
-            return Err(SplashError::StoreBusy {
-                dir: dir.to_path_buf(),
-            });
-        }
-        Err(e) => {
-            return Err(SplashError::Invalid(format!(
-                "cannot lock {} ({e}): the cell store's file system must support flock \
-                 (e.g. Lustre mounted with -o flock)",
-                path.display()
-            )));
-        }
+    match lock::try_exclusive(file) {
+        Ok(Some(lock)) => Ok(lock),
+        Ok(None) => Err(busy(dir)),
+        Err(e) => Err(SplashError::Invalid(format!(
+            "cannot lock {} ({e}): the cell store's file system must support flock \
+             (e.g. Lustre mounted with -o flock)",
+            path.display()
+        ))),
     }
-    Ok(lock)
+}
+
+/// The refusal of a store whose lock a running build holds.
+fn busy(dir: &Path) -> SplashError {
+    SplashError::StoreBusy {
+        dir: dir.to_path_buf(),
+        holder: lock::holder(&dir.join(LOCK_NAME)),
+    }
+}
+
+/// Refuse (with [`SplashError::StoreBusy`], naming the holder) if a build
+/// holds the lock of the store `dir` now.
+pub(crate) fn check_not_running(dir: &Path) -> Result<()> {
+    let path = dir.join(LOCK_NAME);
+    match lock::is_held(&path) {
+        Ok(false) => Ok(()),
+        Ok(true) => Err(busy(dir)),
+        Err(e) => Err(at(&path)(e)),
+    }
 }
 
 impl CellStore {
@@ -97,54 +119,64 @@ impl CellStore {
 
     /// Open the build directory `dir` for writing the cells of `shard` of a
     /// build over `axes` with `provenance`, creating it (and its manifest) if
-    /// needed, and lock it against a second writer. If a manifest exists, the
-    /// build resumes: its provenance (except `created`), grid and shard must
-    /// match, and [`Self::provenance`] returns the stored provenance.
+    /// needed, and lock it against a second writer. An existing directory is
+    /// adopted only when it is empty or a cell store (see `storedir`); a
+    /// directory of other files is refused untouched. If a manifest exists,
+    /// the build resumes: its provenance (except `created`), grid and shard
+    /// must match, every finished cell must be sound ([`Self::verify`]), and
+    /// [`Self::provenance`] returns the stored provenance.
     pub fn open_shard(
         dir: &Path,
         axes: &Axes,
         provenance: Provenance,
         shard: Shard,
     ) -> Result<Self> {
-        std::fs::create_dir_all(dir).map_err(at(dir))?;
+        if classify(dir)? == DirState::Absent {
+            std::fs::create_dir_all(dir).map_err(at(dir))?;
+        }
         let lock = lock_exclusive(dir)?;
         let path = dir.join(MANIFEST_NAME);
-        let (manifest, resumed) = if path.exists() {
-            let stored = read_manifest(&path)?;
-            let mut diff = ProvenanceDiff::between(&stored.provenance, &provenance);
-            if stored.axes != *axes {
-                diff.entries.push((
-                    "grid (table.speeds/angles/shields)".into(),
-                    format!("{} cells", stored.axes.len()),
-                    format!("{} cells (or other node values)", axes.len()),
-                ));
-            }
-            if stored.shard != shard {
-                diff.entries
-                    .push(("shard".into(), stored.shard.to_string(), shard.to_string()));
-            }
-            if !diff.is_empty() {
-                return Err(SplashError::ResumeMismatch {
-                    dir: dir.to_path_buf(),
-                    differences: diff.to_string(),
-                });
-            }
-            (stored, true)
-        } else {
-            let m = Manifest {
+        if !path.exists() {
+            let manifest = Manifest {
                 provenance,
                 axes: axes.clone(),
                 shard,
             };
-            write_manifest(&path, &m)?;
-            (m, false)
-        };
-        Ok(Self {
+            write_manifest(&path, &manifest)?;
+            return Ok(Self {
+                dir: dir.to_path_buf(),
+                manifest,
+                resumed: false,
+                _lock: Some(lock),
+            });
+        }
+        let stored = read_manifest(&path)?;
+        let mut diff = ProvenanceDiff::between(&stored.provenance, &provenance);
+        if stored.axes != *axes {
+            diff.entries.push((
+                "grid (table.speeds/angles/shields)".into(),
+                format!("{} cells", stored.axes.len()),
+                format!("{} cells (or other node values)", axes.len()),
+            ));
+        }
+        if stored.shard != shard {
+            diff.entries
+                .push(("shard".into(), stored.shard.to_string(), shard.to_string()));
+        }
+        if !diff.is_empty() {
+            return Err(SplashError::ResumeMismatch {
+                dir: dir.to_path_buf(),
+                differences: diff.to_string(),
+            });
+        }
+        let store = Self {
             dir: dir.to_path_buf(),
-            manifest,
-            resumed,
+            manifest: stored,
+            resumed: true,
             _lock: Some(lock),
-        })
+        };
+        store.verify()?;
+        Ok(store)
     }
 
     /// Open an existing store for reading (a merge, a progress report); takes
@@ -171,17 +203,89 @@ impl CellStore {
         if self._lock.is_some() {
             return Ok(());
         }
-        let path = self.dir.join(LOCK_NAME);
-        let Ok(file) = File::open(&path) else {
-            return Ok(()); // never locked
+        check_not_running(&self.dir)
+    }
+
+    /// Check every finished cell of the store's shard: its file opens, holds
+    /// the cell it is named for, has impacts, and carries the store's
+    /// provenance. A damaged file (e.g. truncated by a full disk or copied
+    /// from another build) is refused here, naming it and the fix, instead of
+    /// after the pending cells are simulated.
+    pub fn verify(&self) -> Result<()> {
+        let bad: Vec<String> = self
+            .manifest
+            .shard
+            .cells(self.axes().len())
+            .into_iter()
+            .filter(|&c| self.is_done(c))
+            .filter_map(|c| {
+                let problem = match self.load_with_provenance(c) {
+                    Err(e) => e.to_string(),
+                    Ok((records, _)) if records.is_empty() => "no impacts".to_string(),
+                    Ok((_, prov)) => {
+                        let diff = ProvenanceDiff::between(self.provenance(), &prov);
+                        if diff.is_empty() {
+                            return None;
+                        }
+                        format!("of another build: {diff}")
+                    }
+                };
+                let path = self.cell_path(c);
+                let name = path.file_name().unwrap_or_default().to_string_lossy();
+                Some(format!(
+                    "{name}, {} ({})",
+                    describe_cell(c, self.axes()),
+                    aeolian_core::validate::shorten(&problem, MAX_PROBLEM_CHARS)
+                ))
+            })
+            .collect();
+        if bad.is_empty() {
+            return Ok(());
+        }
+        let mut cells = bad
+            .iter()
+            .take(MAX_BAD_LISTED)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("; ");
+        if bad.len() > MAX_BAD_LISTED {
+            cells.push_str(&format!("; and {} more", bad.len() - MAX_BAD_LISTED));
+        }
+        Err(SplashError::BadCells {
+            dir: self.dir.clone(),
+            count: bad.len(),
+            cells,
+        })
+    }
+
+    /// Remove the store: the files a store writes (cells, manifest, their
+    /// temporary and lock files, then the lock, while still holding it),
+    /// then the directory if that left it empty. Files of its own that a
+    /// user put there are left, and with them the directory. Returns whether
+    /// the directory went.
+    pub fn remove(self) -> Result<bool> {
+        let io = |error| SplashError::IoAt {
+            path: self.dir.clone(),
+            error,
         };
-        let lock = RwLock::new(file);
-        match lock.try_read() {
-            Ok(_) => Ok(()),
-            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => Err(SplashError::StoreBusy {
-                dir: self.dir.clone(),
-            }),
-            Err(e) => Err(at(&path)(e)),
+        for entry in std::fs::read_dir(&self.dir).map_err(io)? {
+            let entry = entry.map_err(io)?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if is_store_file(&name) && name != LOCK_NAME {
+                std::fs::remove_file(entry.path()).map_err(at(&entry.path()))?;
+            }
+        }
+        let lock = self.dir.join(LOCK_NAME);
+        match std::fs::remove_file(&lock) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(at(&lock)(e)),
+            _ => {}
+        }
+        let dir = self.dir.clone();
+        drop(self); // releases the lock
+        match std::fs::remove_dir(&dir) {
+            Ok(()) => Ok(true),
+            Err(e) if e.kind() == std::io::ErrorKind::DirectoryNotEmpty => Ok(false),
+            Err(error) => Err(SplashError::IoAt { path: dir, error }),
         }
     }
 

@@ -149,8 +149,9 @@ fn a_foreign_cell_file_is_refused_by_name() {
     let alien = root.path().join("alien");
     build_shard(&alien, &axes, &other, Shard::WHOLE);
     std::fs::copy(alien.join("cell_000004.h5"), dirs[0].join("cell_000004.h5")).unwrap();
+    // refused when the store is opened, before any cell is merged
     let e = splash::merge(&dirs).unwrap_err();
-    assert!(matches!(e, SplashError::ForeignCell { .. }), "{e:?}");
+    assert!(matches!(e, SplashError::BadCells { count: 1, .. }), "{e:?}");
     let msg = e.to_string();
     assert!(
         msg.contains("cell 4 (V = ") && msg.contains("seed: 11 vs 99"),

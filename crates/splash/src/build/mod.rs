@@ -7,7 +7,8 @@
 //! realizations. Each finished cell is written to a [`CellStore`] at once.
 //!
 //! [`build`] with [`Target::Table`] is the one-machine build: every cell,
-//! then the table file (atomically), then the store is removed. With
+//! then the table file (atomically), then the store's files are removed (and
+//! the cell directory, if that empties it). With
 //! [`Target::Shard`] it builds the cells of one shard into its store only;
 //! [`crate::merge`] writes the table from the stores of all shards. Either
 //! way a killed build resumes (`resume`) where it stopped, and the same
@@ -16,7 +17,7 @@
 
 mod realize;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use aeolian_core::Physics;
 use aeolian_core::output::Provenance;
@@ -25,7 +26,8 @@ use dem::config::DemConfig;
 use crate::config::TableConfig;
 use crate::error::{Result, SplashError};
 use crate::shard::Shard;
-use crate::store::CellStore;
+use crate::store::{CellStore, check_not_running};
+use crate::storedir::{DirState, classify};
 
 pub use realize::{Beds, STREAM_IMPACT, realization, to_record};
 
@@ -46,8 +48,8 @@ pub struct Inputs<'a> {
 /// What a build produces.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Target {
-    /// Every cell, then the table file at this path; the store is removed
-    /// after the file is written.
+    /// Every cell, then the table file at this path; the store's files are
+    /// removed after the file is written ([`CellStore::remove`]).
     Table(PathBuf),
     /// The cells of this shard, into the store only.
     Shard(Shard),
@@ -94,26 +96,51 @@ pub struct Report {
     pub table: Option<PathBuf>,
     /// The store, if it remains (a shard's; the one-machine build removes it).
     pub store: Option<PathBuf>,
+    /// The cell directory, if the one-machine build removed its store's
+    /// files from it but kept it for the other files it holds.
+    pub kept_dir: Option<PathBuf>,
 }
 
-/// Check the plan before any work: an existing store needs `resume`, the
-/// table path must not be a directory.
-fn check_plan(plan: &Plan) -> Result<()> {
-    if plan.cells_dir.exists() && !plan.resume {
-        return Err(SplashError::Invalid(format!(
-            "cell directory {} exists (an earlier build): pass --resume to continue it, or delete it to start afresh",
-            plan.cells_dir.display()
-        )));
+impl Plan {
+    /// Check the plan before any work, creating nothing: the cell directory
+    /// must be new, empty or a cell store (a directory of other files is
+    /// refused, see [`CellStore::open_shard`]); a store that a running build
+    /// holds is refused naming that build; an earlier build's store needs
+    /// `resume`; the table path must be neither a directory nor the cell
+    /// directory.
+    pub fn check(&self) -> Result<()> {
+        if let Target::Table(out) = &self.target {
+            if out.is_dir() {
+                return Err(SplashError::Invalid(format!(
+                    "table output {} is a directory: give a file path",
+                    out.display()
+                )));
+            }
+            if same_path(out, &self.cells_dir) {
+                return Err(SplashError::Invalid(format!(
+                    "the table output and the cell directory are the same path, {}: give \
+                     --cells-dir another directory",
+                    out.display()
+                )));
+            }
+        }
+        let state = classify(&self.cells_dir)?;
+        if state != DirState::Absent {
+            check_not_running(&self.cells_dir)?;
+        }
+        if state == DirState::Store && !self.resume {
+            return Err(SplashError::EarlierBuild {
+                dir: self.cells_dir.clone(),
+            });
+        }
+        Ok(())
     }
-    if let Target::Table(out) = &plan.target
-        && out.is_dir()
-    {
-        return Err(SplashError::Invalid(format!(
-            "table output {} is a directory: give a file path",
-            out.display()
-        )));
-    }
-    Ok(())
+}
+
+/// Do `a` and `b` name one path (after resolving what exists of them)?
+fn same_path(a: &Path, b: &Path) -> bool {
+    let resolve = |p: &Path| std::path::absolute(p).map(|p| p.canonicalize().unwrap_or(p));
+    a == b || matches!((resolve(a), resolve(b)), (Ok(x), Ok(y)) if x == y)
 }
 
 /// Run the build `plan` with `inputs` (dimension `D` of the DEM).
@@ -123,7 +150,7 @@ pub fn build<const D: usize>(
     progress: &dyn Progress,
 ) -> Result<Report> {
     inputs.table.validate()?;
-    check_plan(plan)?;
+    plan.check()?;
     let tc = inputs.table;
     let axes = tc.axes();
     let shard = match &plan.target {
@@ -172,14 +199,14 @@ pub fn build<const D: usize>(
         impacts_run: pending.len() * tc.realizations,
         table: None,
         store: Some(plan.cells_dir.clone()),
+        kept_dir: None,
     };
     if let Target::Table(out) = &plan.target {
         store.assemble()?.write_hdf5(out)?;
-        drop(store); // releases the lock before the directory goes
-        std::fs::remove_dir_all(&plan.cells_dir).map_err(|error| SplashError::IoAt {
-            path: plan.cells_dir.clone(),
-            error,
-        })?;
+        // only the store's files; the directory too if that empties it
+        if !store.remove()? {
+            report.kept_dir = Some(plan.cells_dir.clone());
+        }
         report.table = Some(out.clone());
         report.store = None;
     }

@@ -1,0 +1,109 @@
+//! Helpers of the file-safety tests (issue 23): run the binary, expect a
+//! refusal, snapshot a sandbox directory to show that nothing outside the
+//! named outputs changed.
+#![allow(dead_code)]
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The binary, ready for arguments: this build's, or the one that
+/// `AEOLIAN_TEST_BIN` names (to show that a test fails on an older build).
+pub fn aeolian() -> Command {
+    let bin = std::env::var_os("AEOLIAN_TEST_BIN")
+        .unwrap_or_else(|| env!("CARGO_BIN_EXE_aeolian").into());
+    Command::new(bin)
+}
+
+/// Run `aeolian ARGS` in the directory `cwd`.
+pub fn run_in(cwd: &Path, args: &[&str]) -> Output {
+    aeolian()
+        .current_dir(cwd)
+        .args(args)
+        .output()
+        .expect("run aeolian")
+}
+
+/// A config of the repository, by file name (`table_test.toml`).
+pub fn config(name: &str) -> String {
+    format!("{}/configs/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The tiny table build's config (8 cells, seconds).
+pub fn table_test() -> String {
+    config("table_test.toml")
+}
+
+/// stderr of `o`, as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Expect `o` (of `what`) to be a refusal: exit status 1, no panic, and
+/// every one of `needles` in stderr; return stderr.
+pub fn refused(o: &Output, what: &str, needles: &[&str]) -> String {
+    let err = stderr(o);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{what}: rc {:?}: {err}",
+        o.status.code()
+    );
+    assert!(!err.contains("panicked"), "{what}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{what}: stderr lacks {n:?}: {err}");
+    }
+    err
+}
+
+/// Expect success; return stdout as text.
+pub fn ok(o: &Output, what: &str) -> String {
+    assert!(o.status.success(), "{what} failed: {}", stderr(o));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// What a sandbox entry is: its kind and, for a regular file, its bytes;
+/// for a link, its target.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Entry {
+    File(Vec<u8>),
+    Dir,
+    Link(PathBuf),
+    Other,
+}
+
+/// Every entry below `root` (not following links), by path relative to it.
+pub fn snapshot(root: &Path) -> BTreeMap<PathBuf, Entry> {
+    let mut out = BTreeMap::new();
+    let mut todo = vec![root.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let p = e.path();
+            let rel = p.strip_prefix(root).unwrap().to_path_buf();
+            let Ok(m) = std::fs::symlink_metadata(&p) else {
+                continue;
+            };
+            let entry = if m.file_type().is_symlink() {
+                Entry::Link(std::fs::read_link(&p).unwrap_or_default())
+            } else if m.is_dir() {
+                todo.push(p.clone());
+                Entry::Dir
+            } else if m.is_file() {
+                Entry::File(std::fs::read(&p).unwrap_or_default())
+            } else {
+                Entry::Other
+            };
+            out.insert(rel, entry);
+        }
+    }
+    out
+}
+
+/// Make a FIFO at `path` (with `mkfifo`).
+pub fn mkfifo(path: &Path) {
+    let s = Command::new("mkfifo").arg(path).status().expect("mkfifo");
+    assert!(s.success(), "mkfifo {}", path.display());
+}
