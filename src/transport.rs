@@ -72,6 +72,9 @@ pub struct Transport {
     /// Why no threshold was found, if so.
     pub threshold_error: Option<String>,
     pub fluid_threshold: f64,
+    /// The measured impact threshold for the run's grains and fluid
+    /// (`steady::measurements::bagnold_impact_threshold`) \[m/s\].
+    pub measured_impact_threshold: f64,
     pub states: Vec<SteadyState>,
     /// Which splash function the curve was computed on (`SplashSource::describe`).
     pub splash_source: String,
@@ -210,6 +213,7 @@ pub fn transport(
         threshold,
         threshold_error,
         fluid_threshold,
+        measured_impact_threshold: steady::measurements::bagnold_impact_threshold(problem.physics),
         states,
         splash_source: problem.steady.splash_description(),
         splash_spread: None,
@@ -522,5 +526,6 @@ pub fn write_transport(g: &hdf5::Group, t: &Transport) -> anyhow::Result<()> {
     let th = t.threshold.as_ref().map(|t| t.u_star).unwrap_or(f64::NAN);
     h5::attr(g, "impact_threshold", &th)?;
     h5::attr(g, "fluid_threshold", &t.fluid_threshold)?;
+    h5::attr(g, "impact_threshold_measured", &t.measured_impact_threshold)?;
     Ok(())
 }

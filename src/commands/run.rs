@@ -6,7 +6,7 @@
 //! `bed_stress.svg`) + a summary table.
 //!
 //! JSON keys (arrays are per u*, in sweep order): `u_star` \[m/s\], `Q`
-//! \[kg/m/s\], `impact_threshold` \[m/s\] (null if none was found),
+//! \[kg/m/s\], `impact_threshold` \[m/s\] (null if none was found), `impact_threshold_measured` \[m/s\] (Bagnold 1941, `steady::measurements::bagnold_impact_threshold`),
 //! `fluid_threshold` \[m/s\], `mean_impact_speed` \[m/s\], `mean_impact_angle`
 //! \[deg\], `flux_decay_height` \[m\] (the flux-weighted mean height; null
 //! without transport), `shields_bed` \[-\], `converged` (bool), plus `outcome`
@@ -106,6 +106,7 @@ pub fn run(common: &Common, args: &RunArgs) -> anyhow::Result<()> {
             "u_star": s.iter().map(|x| x.u_star).collect::<Vec<_>>(),
             "Q": s.iter().map(|x| x.transport_rate).collect::<Vec<_>>(),
             "impact_threshold": th,
+            "impact_threshold_measured": tr.measured_impact_threshold,
             "fluid_threshold": tr.fluid_threshold,
             "mean_impact_speed": s.iter().map(|x| x.mean_impact_speed).collect::<Vec<_>>(),
             "mean_impact_angle": s.iter().map(|x| x.mean_impact_angle_deg).collect::<Vec<_>>(),
@@ -194,10 +195,12 @@ pub fn print_summary(tr: &Transport) {
     println!("splash: {}", tr.splash_source);
     match (&tr.threshold, &tr.threshold_error) {
         (Some(t), _) => println!(
-            "impact threshold u*_it = {:.3} +- {:.3} m/s (tau* = {:.4})",
+            "impact threshold u*_it = {:.3} +- {:.3} m/s (tau* = {:.4}): this model's prediction; measured {:.3} m/s (Bagnold 1941, A = {})",
             t.u_star,
             tr.threshold_uncertainty(),
-            t.shields
+            t.shields,
+            tr.measured_impact_threshold,
+            steady::measurements::BAGNOLD_IMPACT_THRESHOLD_COEFFICIENT
         ),
         (None, Some(e)) => println!("impact threshold: not found ({e})"),
         _ => {}

@@ -53,9 +53,32 @@ pub const GREELEY_1996: Measurements = Measurements {
 /// Every data set above.
 pub const ALL: [Measurements; 2] = [NAMIKAS_2003, GREELEY_1996];
 
+/// Bagnold's impact-threshold coefficient `A` \[-\] in
+/// `u*_it = A sqrt((s - 1) g D)`: 0.08 in his wind tunnel, against 0.1 for
+/// the fluid threshold (Bagnold 1941, The Physics of Blown Sand and Desert
+/// Dunes, Methuen, ch. 7), i.e. 0.18 m/s for 250 um quartz in air; wind
+/// tunnels since then find 0.18-0.21 m/s for sand of that size (the review
+/// of Kok et al. 2012, Rep. Prog. Phys. 75, 106901, section 2.1.3).
+pub const BAGNOLD_IMPACT_THRESHOLD_COEFFICIENT: f64 = 0.08;
+
+/// The measured impact threshold `u*_it = A sqrt((s - 1) g D)` \[m/s\] of
+/// [`BAGNOLD_IMPACT_THRESHOLD_COEFFICIENT`] for the grains and fluid of `p`:
+/// the value the model's prediction is reported beside.
+pub fn bagnold_impact_threshold(p: &aeolian_core::Physics) -> f64 {
+    BAGNOLD_IMPACT_THRESHOLD_COEFFICIENT
+        * ((p.density_ratio() - 1.0) * p.gravity * p.diameter).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// 0.08 sqrt(2162.27 x 9.81 x 2.5e-4) = 0.08 x 2.3026 = 0.1842 m/s.
+    #[test]
+    fn bagnold_impact_threshold_of_the_default_sand() {
+        let u = bagnold_impact_threshold(&aeolian_core::Physics::default());
+        assert!((u - 0.1842).abs() < 1e-4, "{u}");
+    }
 
     /// The transcriptions are physically sensible: fluxes of 0.1-50 g/m/s at
     /// u* of 0.25-0.65 m/s, and the Duran-Kok law fits Namikas's points with
