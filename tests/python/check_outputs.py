@@ -2,6 +2,9 @@
 (engine "h5netcdf", with `group=` for groups) with named dimensions,
 coordinates and `units`, and in h5py with the `format`, `format_version` and
 provenance attributes; and examples/python/plot_outputs.py runs on them.
+The same holds for every shipped splash table in data/ (which must also
+carry the fitted law `/fit` and the groups `/groups` it was built at), and
+the example runs on the shipped default table.
 
     python tests/python/check_outputs.py PATH/TO/aeolian
 
@@ -83,6 +86,19 @@ def check_xarray(path, group, dims, coords, var):
     ds.close()
 
 
+def check_shipped(path):
+    """A shipped table also carries its fitted law and its groups."""
+    with h5py.File(path, "r") as f:
+        assert "fit" in f, f"{path.name}: no /fit (aeolian table fit --in-place)"
+        assert len(f["fit"].keys()) + len(f["fit"].attrs) > 0, f"{path.name}: /fit is empty"
+        assert "groups" in f, f"{path.name}: no /groups"
+        for key in ("density_ratio", "galileo_number", "dimension"):
+            assert key in f["groups"].attrs, f"{path.name}: /groups has no {key}"
+
+
+SHIPPED = sorted((ROOT / "data").glob("*.h5"))
+
+
 def check_h5py(path, fmt):
     with h5py.File(path, "r") as f:
         assert f.attrs["format"] == fmt, (f.attrs["format"], fmt)
@@ -126,14 +142,21 @@ CHECKS = {
 }
 
 
+for _p in SHIPPED:
+    CHECKS[_p.name] = CHECKS["table"] + [("shipped",)]
+
+
 def main(argv):
     binary = str(Path(argv[1]).resolve())
     passed = failed = 0
     with tempfile.TemporaryDirectory() as tmp:
         d = Path(tmp)
         outputs = make_outputs(binary, d)
+        outputs.update({p.name: p for p in SHIPPED})
+        assert "splash_table.h5" in outputs, "no shipped default table data/splash_table.h5"
         tests = [(k, c) for k, cs in CHECKS.items() for c in cs]
-        tests.append(("example", ("example",)))
+        tests.append(("example", ("example", "table")))
+        tests.append(("example", ("example", "splash_table.h5")))
         for kind, check in tests:
             name = f"{kind}: {check[0]} {check[1] if len(check) > 1 else ''}"
             try:
@@ -141,14 +164,18 @@ def main(argv):
                     check_h5py(outputs[kind], check[1])
                 elif check[0] == "xarray":
                     check_xarray(outputs[kind], *check[1:])
+                elif check[0] == "shipped":
+                    check_shipped(outputs[kind])
                 else:
+                    plots = d / "plots" / check[1]
+                    plots.mkdir(parents=True)
                     subprocess.run(
                         [sys.executable, str(ROOT / "examples/python/plot_outputs.py"),
-                         str(outputs["run"]), str(outputs["table"]), str(d / "plots")],
+                         str(outputs["run"]), str(outputs[check[1]]), str(plots)],
                         check=True, stdout=subprocess.DEVNULL,
                     )
                     for png in ("transport_rate.png", "splash_table.png"):
-                        assert (d / "plots" / png).stat().st_size > 0, png
+                        assert (plots / png).stat().st_size > 0, png
                 print(f"ok   {name}")
                 passed += 1
             except Exception:
