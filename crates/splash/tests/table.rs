@@ -125,7 +125,10 @@ fn below_a_dead_lowest_row_is_exact_not_clamped() {
     assert_eq!(dead.clamp_counts().clamped, 0);
     dead.moments(0.3, 60.0, 0.02);
     let c = dead.clamp_counts();
-    assert_eq!((c.queries, c.clamped, c.speed, c.angle), (2, 1, [0, 0], [0, 1]));
+    assert_eq!(
+        (c.queries, c.clamped, c.speed, c.angle),
+        (2, 1, [0, 0], [0, 1])
+    );
 
     let alive = table_with_lowest_row(true);
     assert!(!alive.lowest_speed_row_is_dead());
