@@ -9,8 +9,13 @@
 //! Concurrent writers of one path are refused, not interleaved: a writer holds
 //! an advisory lock ([`OutputLock`], [`crate::lock`]) on a hidden sibling
 //! `.<name>.lock` for as long as it writes, and a second writer gets an error
-//! naming the path and the process that holds it. [`check_output_path`] lets a command refuse an unusable
-//! output path before its work starts.
+//! naming the path and the process that holds it.
+//!
+//! Only a regular file is ever replaced: a directory, symbolic link, FIFO,
+//! socket or device where a result should go is refused, naming it
+//! ([`refuse_non_regular`]). [`check_output_path`] and [`check_output_dir`]
+//! let a command refuse an unusable output path before its work starts,
+//! without creating anything.
 
 use std::io;
 use std::path::{Path, PathBuf};
@@ -27,73 +32,111 @@ pub(crate) fn with_path(err: io::Error, what: &str, path: &Path) -> io::Error {
 }
 
 /// The directory `path` is written into (`.` for a bare file name).
-pub(crate) fn parent_dir(path: &Path) -> PathBuf {
+pub fn parent_dir(path: &Path) -> PathBuf {
     match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     }
 }
 
-/// Check, before any work, that a result can be written at `path`: its
-/// directory exists or can be created and is writable, and `path` is not a
-/// directory. The error names the path and the reason.
-pub fn check_output_path(path: &Path) -> io::Result<()> {
-    let dir = parent_dir(path);
-    std::fs::create_dir_all(&dir).map_err(|e| with_path(e, "cannot create the directory", &dir))?;
-    if path.is_dir() {
-        return Err(io::Error::new(
+/// Refuse to write a result over anything but a regular file: a directory,
+/// a symbolic link, a FIFO, a socket or a device at `path` is named and
+/// left alone (renaming a result onto it would replace it, `/dev/null`
+/// included when run as root). Nothing at `path` is fine.
+pub fn refuse_non_regular(path: &Path) -> io::Result<()> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if m.is_file() => Ok(()),
+        Ok(m) if m.is_dir() => Err(io::Error::new(
             io::ErrorKind::IsADirectory,
             format!(
                 "output {} is an existing directory, not a file path",
                 path.display()
             ),
-        ));
-    }
-    tempfile::Builder::new()
-        .prefix(".aeolian-probe")
-        .tempfile_in(&dir)
-        .map(drop)
-        .map_err(|e| with_path(e, "cannot write into", &dir))
-}
-
-/// Check that `dir` can be used as an output directory (created if absent,
-/// writable, not a file).
-pub fn check_output_dir(dir: &Path) -> io::Result<()> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(io::Error::new(
-            io::ErrorKind::AlreadyExists,
+        )),
+        Ok(m) => Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
             format!(
-                "output directory {} exists and is not a directory",
-                dir.display()
+                "output {} is {}, not a regular file: refusing to replace it (a result is \
+                 written as a new regular file); give another path, or remove it first",
+                path.display(),
+                crate::input::describe(&m)
             ),
-        ));
+        )),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
+        // e.g. a file where a directory of the path should be: the check
+        // of the directory names it
+        Err(e) if e.kind() == io::ErrorKind::NotADirectory => Ok(()),
+        Err(e) => Err(with_path(e, "cannot use the output", path)),
     }
-    std::fs::create_dir_all(dir).map_err(|e| with_path(e, "cannot create the directory", dir))?;
-    tempfile::Builder::new()
-        .prefix(".aeolian-probe")
-        .tempfile_in(dir)
-        .map(drop)
-        .map_err(|e| with_path(e, "cannot write into", dir))
 }
 
-/// Write a file atomically and exclusively: lock `path` ([`OutputLock`]),
-/// let `write` fill a fresh temporary file in the same directory, then rename
-/// it onto `path`. On error the temporary file is removed and `path` is left
+/// Check, before any work and without creating anything, that a result can
+/// be written at `path`: nothing or a regular file is there
+/// ([`refuse_non_regular`]), and its directory exists and is writable or can
+/// be created ([`check_output_dir`]). The error names the path and the
+/// reason.
+pub fn check_output_path(path: &Path) -> io::Result<()> {
+    refuse_non_regular(path)?;
+    check_output_dir(&parent_dir(path))
+}
+
+/// Check, without creating anything, that `dir` can be used as an output
+/// directory: it is a writable directory, or the first of its ancestors
+/// that exists is one (so that `dir` can be created).
+pub fn check_output_dir(dir: &Path) -> io::Result<()> {
+    let mut d = dir.to_path_buf();
+    loop {
+        match std::fs::metadata(&d) {
+            Ok(m) if m.is_dir() => break,
+            Ok(m) => {
+                let to_make = if d == dir {
+                    String::new()
+                } else {
+                    format!(
+                        " (so the output directory {} cannot be made)",
+                        dir.display()
+                    )
+                };
+                return Err(io::Error::new(
+                    io::ErrorKind::NotADirectory,
+                    format!(
+                        "{} exists and is not a directory: it is {}{to_make}",
+                        d.display(),
+                        crate::input::describe(&m)
+                    ),
+                ));
+            }
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    io::ErrorKind::NotFound | io::ErrorKind::NotADirectory
+                ) =>
+            {
+                d = parent_dir(&d);
+                if d == Path::new(".") && std::fs::metadata(&d).is_err() {
+                    return Err(with_path(e, "cannot use the output directory", dir));
+                }
+            }
+            Err(e) => return Err(with_path(e, "cannot use the output directory", &d)),
+        }
+    }
+    tempfile::Builder::new()
+        .prefix(".aeolian-probe")
+        .tempfile_in(&d)
+        .map(drop)
+        .map_err(|e| with_path(e, "cannot write into", &d))
+}
+
+/// Write a file atomically and exclusively: refuse a `path` that is not a
+/// regular file ([`refuse_non_regular`]), lock it ([`OutputLock`]), let
+/// `write` fill a fresh temporary file in the same directory, then rename it
+/// onto `path`. On error the temporary file is removed and `path` is left
 /// as it was. Every I/O error names the path.
 pub fn write_atomically<E>(path: &Path, write: impl FnOnce(&Path) -> Result<(), E>) -> Result<(), E>
 where
     E: From<io::Error>,
 {
-    if path.is_dir() {
-        return Err(io::Error::new(
-            io::ErrorKind::IsADirectory,
-            format!(
-                "output {} is an existing directory, not a file path",
-                path.display()
-            ),
-        )
-        .into());
-    }
+    refuse_non_regular(path)?;
     let _lock = OutputLock::acquire(path)?;
     let dir = parent_dir(path);
     let name = path
@@ -107,6 +150,8 @@ where
         .map_err(|e| with_path(e, "cannot create a temporary file in", &dir))?;
     write(tmp.path())?;
     set_result_mode(tmp.path()).map_err(|e| with_path(e, "cannot set permissions of", path))?;
+    // again: something else may have been put there while `write` ran
+    refuse_non_regular(path)?;
     tmp.persist(path)
         .map_err(|e| with_path(e.error, "cannot rename the finished file onto", path))?;
     Ok(())
@@ -311,6 +356,56 @@ mod tests {
         }
         assert!(!OutputLock::lock_path(&p).exists());
         assert_no_leftovers(dir.path());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn links_fifos_sockets_and_devices_are_never_replaced() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target.txt");
+        std::fs::write(&target, "keep").unwrap();
+        let link = dir.path().join("link.h5");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let socket = dir.path().join("socket.h5");
+        let _listener = std::os::unix::net::UnixListener::bind(&socket).unwrap();
+        // a device is checked only, never written to: a regression would
+        // replace the machine's /dev/null
+        let e = check_output_path(Path::new("/dev/null"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("/dev/null is a character device"), "{e}");
+        for (p, kind) in [
+            (link.as_path(), "a symbolic link"),
+            (socket.as_path(), "a socket"),
+        ] {
+            for e in [
+                check_output_path(p).unwrap_err(),
+                write_text_atomically(p, "x").unwrap_err(),
+            ] {
+                let e = e.to_string();
+                assert!(
+                    e.contains(&p.display().to_string())
+                        && e.contains(kind)
+                        && e.contains("refusing"),
+                    "{e}"
+                );
+            }
+        }
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep");
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+    }
+
+    #[test]
+    fn checking_an_output_creates_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        check_output_path(&dir.path().join("a/b/x.h5")).unwrap();
+        check_output_dir(&dir.path().join("c/d")).unwrap();
+        assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
     }
 
     #[test]
