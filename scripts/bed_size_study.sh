@@ -4,9 +4,14 @@
 # enough that the result does not depend on its size. The statistics of
 # `aeolian splash-validation` (100 impacts per condition over 4 beds):
 # * 2D, configs/table_wide.toml's DEM: its 40 D x 6-layer bed, twice as
-#   wide, twice as deep, both, and 18 and 24 layers deep;
-# * 3D, configs/table_3d.toml's DEM: its 20 x 8 D x 5-layer bed and twice as
+#   wide, twice as deep, both, and 18 and 24 layers deep (the 12-layer bed
+#   is the shipped default's, configs/table_default.toml);
+# * 3D, configs/table_3d.toml's DEM (that of the shipped 3D alternative,
+#   configs/table_3d_wide.toml): its 20 x 8 D x 5-layer bed and twice as
 #   deep, at the two conditions where depth matters in 2D.
+# The configs are read for their [dem] only; their tables
+# (data/splash_table_wide.h5, data/splash_table_3d.h5) are no longer shipped
+# and not needed (data/README.md).
 # Prints one table per dimension (JSON and plots in out/bedsize/<dim>-<bed>/).
 #
 #   bash scripts/bed_size_study.sh [aeolian binary] [2d|3d|both] [impacts]

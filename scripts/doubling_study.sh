@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The convergence study of docs/splash-validation.md ("Impacts per cell"):
-# the steady state on the first 8, 16 and all 32 impacts per cell of the
-# table (default: data/splash_table_wide.h5; `steady.table_impacts`; the first k impacts of a cell are
+# the steady state on the first 8, 16, 32 and all 64 impacts per cell of the
+# table (default: the shipped data/splash_table.h5, 64 impacts per cell; it
+# ran on data/splash_table_wide.h5, 32 impacts, no longer shipped: rebuild
+# it with `aeolian table --config configs/table_wide.toml`;
+# `steady.table_impacts`; the first k impacts of a cell are
 # the impacts a build with `realizations = k` runs), each with the
 # bootstrap over the table's impacts (`steady.splash_replicas`), so that
 # every Q, u*_it, saltation impact speed and flux e-folding height carries
@@ -13,14 +16,16 @@
 #
 # `config` (default: the built-in one) must have the table's physics and
 # dimension (a 3D table: its own config); `impacts` lists the first-k
-# subsets to run, 0 meaning all (default "8 16 0", for 32-impact tables;
-# "8 0" for a 16-impact table).
+# subsets to run, 0 meaning all (default "8 16 32 0", for 64-impact tables
+# such as the default; "8 16 0" for a 32-impact table; "8 0" for a 16-impact
+# table such as data/splash_table_3d_wide.h5, with --config
+# configs/default_3d.toml).
 set -euo pipefail
 bin=${1:-target/release/aeolian}
 reps=${2:-8}
-table=${3:-data/splash_table_wide.h5}
+table=${3:-data/splash_table.h5}
 config=${4:-}
-ks=${5:-8 16 0}
+ks=${5:-8 16 32 0}
 out=out/doubling
 mkdir -p "$out"
 cfg_args=()

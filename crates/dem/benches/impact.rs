@@ -1,9 +1,11 @@
 //! The cost of splash-table impacts, in impacts per CPU-second and in
 //! particle-steps per CPU-second:
 //!
-//! * the wide table's kind of impact (`data/splash_table_wide.h5`): `configs/table_wide.toml`'s
-//!   `[dem]` (the default 40 D x 6-layer 2D bed, `k_n = 4e6 m g'/D`, impacts
-//!   ending 2 sqrt(D/g) after the release at the latest), on the table
+//! * the wide table's kind of impact: `configs/table_wide.toml`'s `[dem]`
+//!   (the default 40 D x 6-layer 2D bed, `k_n = 4e6 m g'/D`, impacts
+//!   ending 2 sqrt(D/g) after the release at the latest; only the config is
+//!   read, its table `data/splash_table_wide.h5` is no longer shipped:
+//!   data/README.md), on the table
 //!   build's first bed (`dem::bed::prepare_many` with seed 1, settled as the
 //!   table's beds are), with the wind's control run of that bed done once
 //!   beforehand (the table shares it among a bed's impacts);

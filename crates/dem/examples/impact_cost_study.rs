@@ -3,7 +3,8 @@
 //! and the time cap of an impact (`dem.impact.duration`).
 //!
 //! For each variant (a `[dem]` stiffness and steps per contact on top of
-//! `configs/table_wide.toml`'s `[dem]`), `--beds` beds are prepared (seed
+//! `configs/table_wide.toml`'s `[dem]`; only the config is read, its table
+//! is no longer shipped), `--beds` beds are prepared (seed
 //! 1, as the table build), a control run of each bed at every Shields number
 //! lists the grains the wind alone ejects, and `--impacts` impacts per
 //! condition are run with aim points from the stream `(7, condition,

@@ -1,5 +1,6 @@
 //! The fitted splash law (`splash::fit`): recovery of known laws from cells
-//! drawn by an independent sampler, the fit of the shipped table, draws
+//! drawn by an independent sampler, the fit of the shipped table (and the
+//! fit stored in it), draws
 //! against moments, the HDF5 round trip and bad input.
 
 mod common;
@@ -215,20 +216,53 @@ fn shipped_path() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/splash_table.h5")
 }
 
-/// The shipped table's cells are reproduced by the fitted law: `chi^2 / dof`
-/// below [`MAX_CHI2_PER_DOF`] for every quantity, and the laws are physical:
-/// the rebound probability rises with `V` to below 1, the restitution falls
-/// with the impact angle, the number of ejecta rises with `V`. No parameter
-/// value is hard-coded (the table will be rebuilt on a larger grid).
+/// Upper bounds on `chi^2 / dof` of the fit of the shipped table, per law:
+/// what the fit gives there (148-176 degrees of freedom) with a margin of
+/// about 30 %, so that a change of the forms or of the error model that
+/// makes a law describe the cells worse fails. All laws but five are below
+/// 3 (1.5-2.4); the stated exceptions, with the 64 impacts per cell
+/// resolving what 32 did not: the rebound probability (3.66), the
+/// restitution's and the rebound angle's variances (3.27 each), the count's
+/// variance (6.83) and the ejection speed's variance (8.40), as on the
+/// 32-impact tables before it (docs/splash-validation.md, "`chi^2/dof` on
+/// the tables": the count's over-dispersion at grazing impacts, the
+/// ejection speed's coefficient of variation growing with `V`).
+const SHIPPED_CHI2_PER_DOF_BOUNDS: [(Quantity, f64); 11] = [
+    (Quantity::ReboundProbability, 4.8),
+    (Quantity::RestitutionMean, 3.0),
+    (Quantity::RestitutionVar, 4.3),
+    (Quantity::ReboundAngleMean, 3.0),
+    (Quantity::ReboundAngleVar, 4.3),
+    (Quantity::EjectaMean, 3.0),
+    (Quantity::EjectaVar, 8.9),
+    (Quantity::EjectionSpeedMean, 3.0),
+    (Quantity::EjectionSpeedVar, 10.9),
+    (Quantity::EjectionAngleMean, 3.0),
+    (Quantity::EjectionAngleVar, 3.0),
+];
+
+/// The shipped table's cells (`data/splash_table.h5`, the default: 9 speeds
+/// x 7 angles x 4 Shields numbers, 64 impacts per cell on a 12-layer bed)
+/// are reproduced by the fitted law: `chi^2 / dof` finite and below its
+/// bound ([`SHIPPED_CHI2_PER_DOF_BOUNDS`]) for every quantity, every
+/// parameter determined by the grid, and the laws are physical: the rebound
+/// probability rises with `V` to below 1 and falls with the impact angle,
+/// the restitution falls with the impact angle and its spread too, the
+/// rebound angle's spread grows with it, the number of ejecta rises with
+/// `V`, a normal impact ejects vertically on average and an oblique one
+/// downwind (less so at higher speed), and the ejecta of steep impacts are
+/// slower. No parameter value is hard-coded. (These were asserted on the
+/// 32-impact tables `data/splash_table_wide2.h5` and `_deep.h5`, no longer
+/// shipped: data/README.md.)
 #[test]
 fn fit_of_the_shipped_table_reproduces_its_cells() {
-    const MAX_CHI2_PER_DOF: f64 = 3.0;
     let table = SplashTable::read_hdf5(&shipped_path()).unwrap();
     let fit = fit_table(&table).unwrap();
-    for law in fit.laws() {
+    for (q, bound) in SHIPPED_CHI2_PER_DOF_BOUNDS {
+        let law = fit.law(q);
         println!(
-            "{:22} chi2/dof {:.2} ({} dof, {} cells, {} skipped) {:?} +- {:?}",
-            law.quantity.name(),
+            "{:22} chi2/dof {:.2} ({} dof, {} cells, {} skipped) bound {bound} {:?} +- {:?}",
+            q.name(),
             law.chi2_per_dof,
             law.dof,
             law.cells_used,
@@ -237,10 +271,15 @@ fn fit_of_the_shipped_table_reproduces_its_cells() {
             law.errors()
         );
         assert!(
-            law.chi2_per_dof < MAX_CHI2_PER_DOF,
-            "{}: chi2/dof {}",
-            law.quantity.name(),
+            law.chi2_per_dof.is_finite() && law.chi2_per_dof < bound,
+            "{}: chi2/dof {} above its bound {bound}",
+            q.name(),
             law.chi2_per_dof
+        );
+        assert!(
+            law.free.iter().all(|&f| f),
+            "{}: a parameter fixed",
+            q.name()
         );
     }
     let ax = table.axes();
@@ -265,6 +304,13 @@ fn fit_of_the_shipped_table_reproduces_its_cells() {
         p(vmin),
         p(vmax)
     );
+    let p = |a| fit.value(Quantity::ReboundProbability, &at(10.0, a));
+    assert!(
+        p(6.0) > p(90.0),
+        "P_reb {} at 6 deg, {} at 90",
+        p(6.0),
+        p(90.0)
+    );
     let e = |a| fit.value(Quantity::RestitutionMean, &at(20.0, a));
     assert!(
         e(amax) < e(amin),
@@ -279,121 +325,42 @@ fn fit_of_the_shipped_table_reproduces_its_cells() {
         n(vmin),
         n(vmax)
     );
-}
-
-fn wide2_path() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/splash_table_wide2.h5")
-}
-
-/// The 32-impact table data/splash_table_wide2.h5 (9 speeds x 7 angles x 3
-/// Shields numbers): `chi^2 / dof` of every law below its stated bound
-/// (what the fit gives there, docs/splash-validation.md "The fitted splash
-/// law", with a margin of about 30 %: the bounds fail if a change of the
-/// forms or of the error model makes a law describe the cells worse). All
-/// laws but three are below 3; the stated exceptions are the count's
-/// variance (4.3), the ejection speed (4.0) and its variance (8.0). No
-/// parameter value is hard-coded.
-#[test]
-fn fit_of_the_wide2_table_has_its_stated_chi2_per_dof() {
-    let bounds = [
-        (Quantity::ReboundProbability, 3.0),
-        (Quantity::RestitutionMean, 1.3),
-        (Quantity::RestitutionVar, 2.9),
-        (Quantity::ReboundAngleMean, 2.0),
-        (Quantity::ReboundAngleVar, 3.0),
-        (Quantity::EjectaMean, 3.0),
-        (Quantity::EjectaVar, 5.6),
-        (Quantity::EjectionSpeedMean, 5.3),
-        (Quantity::EjectionSpeedVar, 10.5),
-        (Quantity::EjectionAngleMean, 2.2),
-        (Quantity::EjectionAngleVar, 2.5),
-    ];
-    let table = SplashTable::read_hdf5(&wide2_path()).unwrap();
-    let fit = fit_table(&table).unwrap();
-    for (q, bound) in bounds {
-        let law = fit.law(q);
-        println!(
-            "{:22} chi2/dof {:.2} ({} dof) bound {bound}",
-            q.name(),
-            law.chi2_per_dof,
-            law.dof
-        );
-        assert!(
-            law.chi2_per_dof < bound,
-            "{}: chi2/dof {} above its bound {bound}",
-            q.name(),
-            law.chi2_per_dof
-        );
-        assert!(
-            law.free.iter().all(|&f| f),
-            "{}: a parameter fixed",
-            q.name()
-        );
-    }
-    // the physics the new forms add: a normal impact ejects vertically on
-    // average, an oblique one downwind, less so at higher speed; the
-    // rebound probability falls with the impact angle at a given speed
-    let x = |speed, angle_deg| Condition {
-        speed,
-        angle_deg,
-        shields: 0.0,
-    };
-    let th = |v, a| fit.value(Quantity::EjectionAngleMean, &x(v, a));
+    let th = |v, a| fit.value(Quantity::EjectionAngleMean, &at(v, a));
     assert!((th(40.0, 90.0) - 90.0).abs() < 1e-9);
     assert!(th(10.0, 6.0) < th(80.0, 6.0) && th(80.0, 6.0) < 90.0);
-    let p = |a| fit.value(Quantity::ReboundProbability, &x(10.0, a));
-    assert!(
-        p(6.0) > p(90.0),
-        "P_reb {} at 6 deg, {} at 90",
-        p(6.0),
-        p(90.0)
-    );
-}
-
-fn deep_path() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/splash_table_deep.h5")
-}
-
-/// The deep-bed 32-impact table data/splash_table_deep.h5 (the grid of
-/// wide2): every law below `chi^2 / dof = 3` (the bound of the shipped
-/// table's test) but the two stated exceptions, the count's variance (4.0)
-/// and the ejection speed's variance (6.8), which stay below a bound about
-/// 30 % above them (docs/splash-validation.md "The fitted splash law");
-/// the restitution's spread falls and the rebound angle's grows with the
-/// impact angle (Taylor's law of their means).
-#[test]
-fn fit_of_the_deep_table_reproduces_its_cells() {
-    let table = SplashTable::read_hdf5(&deep_path()).unwrap();
-    let fit = fit_table(&table).unwrap();
-    for law in fit.laws() {
-        let bound = match law.quantity {
-            Quantity::EjectaVar => 5.2,
-            Quantity::EjectionSpeedVar => 8.8,
-            _ => 3.0,
-        };
-        println!(
-            "{:22} chi2/dof {:.2} ({} dof) bound {bound}",
-            law.quantity.name(),
-            law.chi2_per_dof,
-            law.dof
-        );
-        assert!(
-            law.chi2_per_dof < bound,
-            "{}: chi2/dof {} above its bound {bound}",
-            law.quantity.name(),
-            law.chi2_per_dof
-        );
-    }
-    let x = |angle_deg| Condition {
-        speed: 40.0,
-        angle_deg,
-        shields: 0.0,
-    };
-    let v = |q, a| fit.value(q, &x(a));
+    let v = |q, a| fit.value(q, &at(40.0, a));
     assert!(v(Quantity::RestitutionVar, 90.0) < v(Quantity::RestitutionVar, 6.0));
     assert!(v(Quantity::ReboundAngleVar, 90.0) > v(Quantity::ReboundAngleVar, 6.0));
-    // the ejecta of steep impacts are slower
     assert!(v(Quantity::EjectionSpeedMean, 90.0) < v(Quantity::EjectionSpeedMean, 6.0));
+}
+
+/// The fit stored in the shipped table (its `/fit` group, written by
+/// `aeolian table fit --in-place`) is the fit of its cells by the current
+/// forms: the same forms, parameters and `chi^2 / dof` (to 1e-9 relative).
+/// If a change of the forms or of the fit makes this fail, refit the
+/// shipped table (`aeolian table fit --table data/splash_table.h5
+/// --in-place`).
+#[test]
+fn the_shipped_tables_stored_fit_is_its_fit() {
+    let path = shipped_path();
+    let stored = SplashFit::read_hdf5(&path)
+        .unwrap()
+        .expect("a /fit group in data/splash_table.h5 (aeolian table fit --in-place)");
+    let fit = fit_table(&SplashTable::read_hdf5(&path).unwrap()).unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-300);
+    for (s, f) in stored.laws().iter().zip(fit.laws()) {
+        let q = f.quantity.name();
+        assert_eq!((s.quantity, s.form), (f.quantity, f.form), "{q}");
+        assert_eq!(s.free, f.free, "{q}");
+        assert!(
+            s.params.iter().zip(&f.params).all(|(&a, &b)| close(a, b)),
+            "{q}: stored {:?}, fitted {:?}: refit with `aeolian table fit --in-place`",
+            s.params,
+            f.params
+        );
+        assert!(close(s.chi2_per_dof, f.chi2_per_dof), "{q}");
+    }
+    assert_eq!(stored.laws().len(), fit.laws().len());
 }
 
 /// The fit written with the table reads back equal; the table part is

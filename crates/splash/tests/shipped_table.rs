@@ -4,6 +4,12 @@
 //! 1 D lift-off rise it is below 0.5 in every cell at and below 3 sqrt(gD)
 //! (0.15 m/s for 250 um sand; docs/splash-validation.md), where the table
 //! before it still rebounded half of the 10-deg impacts at 3 sqrt(gD).
+//! Below `sqrt(2) sqrt(gD)`, the speed at which an impact's whole energy
+//! lifts a grain by the 1 D of a lift-off, nothing rebounds or is ejected.
+//! The same on the 3D alternative, `data/splash_table_3d_wide.h5`. (The
+//! 6-layer and 32-impact tables these tests also read,
+//! `data/splash_table_wide.h5`, `_wide2.h5`, `_deep.h5`, are no longer
+//! shipped: data/README.md.)
 
 use std::path::Path;
 
@@ -13,23 +19,13 @@ use splash::SplashTable;
 /// \[sqrt(gD)\].
 const SLOW: f64 = 3.0;
 
+/// Speed below which an impact's kinetic energy cannot lift a grain the 1 D
+/// of a lift-off (`dem.impact.liftoff_rise = 1`): `sqrt(2)` \[sqrt(gD)\].
+const DEAD: f64 = std::f64::consts::SQRT_2;
+
 #[test]
 fn rebound_probability_falls_towards_zero_for_slow_impacts() {
     slow_impacts_do_not_rebound("data/splash_table.h5");
-}
-
-/// The same on the wide table (`configs/table_wide.toml`, 32 impacts per
-/// cell down to 0.75 sqrt(gD)).
-#[test]
-fn the_wide_tables_rebound_probability_falls_towards_zero_too() {
-    slow_impacts_do_not_rebound("data/splash_table_wide.h5");
-}
-
-/// And on the wide table's extension (`configs/table_wide2.toml`: a 2 deg
-/// angle node and a 160 sqrt(gD) speed node).
-#[test]
-fn the_extended_wide_tables_rebound_probability_falls_towards_zero_too() {
-    slow_impacts_do_not_rebound("data/splash_table_wide2.h5");
 }
 
 fn slow_impacts_do_not_rebound(table: &str) {
@@ -42,7 +38,17 @@ fn slow_impacts_do_not_rebound(table: &str) {
     for (i, &v) in ax.speeds.iter().enumerate() {
         for j in 0..ax.angles.len() {
             for k in 0..ax.shields.len() {
-                let p = t.cell(i, j, k).rebound_probability;
+                let cell = t.cell(i, j, k);
+                let p = cell.rebound_probability;
+                if v < DEAD {
+                    assert!(
+                        p == 0.0 && cell.ejecta_mean == 0.0,
+                        "P_reb = {p}, N_ej = {} below sqrt(2) sqrt(gD): V = {v}, alpha = {}, tau* = {}",
+                        cell.ejecta_mean,
+                        ax.angles[j],
+                        ax.shields[k]
+                    );
+                }
                 if v <= SLOW {
                     slow_cells += 1;
                     assert!(p < 0.5, "P_reb = {p} at V = {v}, alpha = {}", ax.angles[j]);
@@ -66,13 +72,6 @@ fn slow_impacts_do_not_rebound(table: &str) {
         s / (ax.angles.len() * ax.shields.len()) as f64
     };
     assert!(mean_at(ax.speeds.len() - 1) > mean_at(0) + 0.3);
-}
-
-/// And on the deep-bed table (`configs/table_deep.toml`: the wide2 grid on
-/// a 12-layer bed).
-#[test]
-fn the_deep_tables_rebound_probability_falls_towards_zero_too() {
-    slow_impacts_do_not_rebound("data/splash_table_deep.h5");
 }
 
 /// And on the 3D table of the extended grid (`configs/table_3d_wide.toml`).

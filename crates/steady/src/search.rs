@@ -21,7 +21,9 @@
 //! sign test assumes that a momentum residual `r` changes `Lambda` by at most
 //! about `r`. Near the largest bed stress a population can carry, its
 //! *attainability edge* `T_max` (above it the wind iteration's rate runs away
-//! or the iteration stalls), that fails. On `data/splash_table_wide.h5` the
+//! or the iteration stalls), that fails. On the wide table (32 impacts per
+//! cell on a 6-layer bed, `configs/table_wide.toml`; no longer shipped,
+//! data/README.md; the test now runs on the default table) the
 //! clean-stage population (bred in the log-law wind: impacts at 2.2 to
 //! 3.2 m/s, 6 deg) is the first coupled generation's; held fixed, its
 //! `Lambda(T)` decreases monotonically (u* = 0.45 m/s: `Lambda - 1` = +0.65,

@@ -634,10 +634,15 @@ fn with_table<R>(table: &str, f: impl FnOnce(&Problem<'_>) -> R) -> R {
 /// Q = 0.075 kg/m/s, 35 deg saltation impacts, three times its neighbours).
 /// With the lower end verified and the edge taken as an intermediate state,
 /// the later generations find the saltation branch (`1 - T` of 1 to 2 %,
-/// saltation impacts at ~20 deg). About 2 s in release (7 s on a loaded machine).
+/// saltation impacts at ~20 deg). That table (`configs/table_wide.toml`,
+/// `data/splash_table_wide.h5`) is no longer shipped (data/README.md); the
+/// test runs on its successor of the same kind, the default
+/// `data/splash_table.h5` (2D, 0.75-160 sqrt(gD), 64 impacts per cell on a
+/// 12-layer bed), which must find the saltation branch at high u* too.
+/// About 2 s in release (7 s on a loaded machine).
 #[test]
-fn wide_table_finds_the_saltation_branch_at_high_u_star() {
-    with_table("data/splash_table_wide.h5", |p| {
+fn default_table_finds_the_saltation_branch_at_high_u_star() {
+    with_table("data/splash_table.h5", |p| {
         let mut q = Vec::new();
         for (u, max_fraction) in [(0.45, 0.99), (0.6, 0.997)] {
             let s = p.steady_state(u).unwrap();
@@ -657,7 +662,7 @@ fn wide_table_finds_the_saltation_branch_at_high_u_star() {
             );
             q.push(s.transport_rate);
         }
-        // the saltation branch: Q(0.45) ~ 0.024, Q(0.6) ~ 0.054 kg/m/s
+        // the saltation branch: Q(0.45) ~ 0.025, Q(0.6) ~ 0.047 kg/m/s (wide table: 0.024, 0.054)
         assert!((0.01..0.04).contains(&q[0]), "Q(0.45) = {}", q[0]);
         assert!(
             (0.03..0.08).contains(&q[1]) && q[1] > q[0],

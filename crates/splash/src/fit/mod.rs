@@ -378,9 +378,9 @@ fn ejecta_clusters(q: Quantity, c: &Cell) -> Option<Vec<Vec<f64>>> {
 /// clusters and where no impact has two ejecta. A negative estimate counts
 /// as 0: the ejecta of one impact share its energy, and the lower bound of
 /// `rho`, `-1 / (n_w - 1)`, is within the noise of 0 for impacts of tens of
-/// ejecta (on data/splash_table_wide2.h5 the squared deviations of the
-/// heavy-tailed speeds gave -0.009, which would have shrunk the errors of
-/// the fastest cells twofold).
+/// ejecta (on the 32-impact table of configs/table_wide2.toml, no longer
+/// shipped, the squared deviations of the heavy-tailed speeds gave -0.009,
+/// which would have shrunk the errors of the fastest cells twofold).
 fn pooled_correlation(q: Quantity, cells: &[&Cell], squared: bool) -> f64 {
     let (mut num, mut den) = (0.0, 0.0);
     for c in cells {
