@@ -117,9 +117,16 @@ fn a_missing_or_foreign_table_is_refused_by_name() {
 /// before any work and says what to run.
 #[test]
 fn run_on_a_table_without_a_fit_says_to_fit_it_first() {
+    // the shipped table carries its fit: a copy without it
+    let dir = tempfile::tempdir().unwrap();
+    let bare = dir.path().join("splash_table.h5");
+    splash::SplashTable::read_hdf5(&shipped())
+        .unwrap()
+        .write_hdf5(&bare)
+        .unwrap();
     let o = aeolian()
         .args(["run", "--set", "steady.splash=fit", "--set"])
-        .arg(format!("steady.table={}", shipped().display()))
+        .arg(format!("steady.table={}", bare.display()))
         .output()
         .unwrap();
     assert!(!o.status.success());

@@ -59,12 +59,13 @@ fn fitted_law_gives_a_converged_steady_state() {
 /// A table without a fit is refused before any work, saying what to run.
 #[test]
 fn a_table_without_a_fit_is_refused_with_the_command_to_run() {
+    // the shipped table carries its fit: a copy without it
+    let dir = tempfile::tempdir().unwrap();
+    let bare = dir.path().join("splash_table.h5");
+    shipped().write_hdf5(&bare).unwrap();
     let cfg = SteadyConfig {
         splash: SplashSource::Fit,
-        table: Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../data/splash_table.h5")
-            .display()
-            .to_string(),
+        table: bare.display().to_string(),
         ..SteadyConfig::default()
     };
     let e = load_splash(&cfg, &Physics::default())
