@@ -336,3 +336,28 @@ fn the_default_run_is_warning_free() {
         assert_eq!(v["converged"][i], true, "u* = {}: {v}", v["u_star"][i]);
     }
 }
+
+/// Any grain the table's groups cover runs without a flag (issue 22): 350 um
+/// quartz in air is inside the Galileo-number envelope of the 250 um table,
+/// and gives transport at u* = 0.4 m/s; 200 um too.
+#[test]
+fn other_grain_sizes_inside_the_envelope_run_without_a_flag() {
+    for d in ["3.5e-4", "2e-4"] {
+        let dir = tempfile::tempdir().unwrap();
+        let set = format!("physics.diameter={d}");
+        let v = json(&aeolian(&[
+            "run",
+            "--json",
+            "--out",
+            dir.path().to_str().unwrap(),
+            "--set",
+            &set,
+            "--set",
+            "steady.u_stars=[0.4]",
+            "--set",
+            "steady.samples=400",
+        ]));
+        assert_eq!(v["converged"][0], true, "{d}: {v}");
+        assert!(v["Q"][0].as_f64().unwrap() > 0.0, "{d}: {v}");
+    }
+}
