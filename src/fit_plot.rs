@@ -153,7 +153,15 @@ fn grid(lo: f64, hi: f64, log: bool) -> Vec<f64> {
         .collect()
 }
 
-/// Write the four plots into `dir`.
+/// The four plots [`write_all`] writes.
+pub const FILES: [&str; 4] = [
+    "rebound_probability_vs_speed.svg",
+    "restitution_vs_angle.svg",
+    "rebound_angle_vs_angle.svg",
+    "ejecta_vs_speed.svg",
+];
+
+/// Write the four plots ([`FILES`]) into `dir`.
 pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
     let ax = table.axes();
@@ -215,7 +223,7 @@ pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Re
         });
     }
     chart(
-        &dir.join("rebound_probability_vs_speed.svg"),
+        &dir.join(FILES[0]),
         "Rebound probability: table cells and fitted law",
         "impact speed V [sqrt(g D)]",
         "P_reb",
@@ -264,14 +272,14 @@ pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Re
         Quantity::RestitutionMean,
         "Restitution: table cells and fitted law",
         "e = |v_out| / |v_in|",
-        "restitution_vs_angle.svg",
+        FILES[1],
         "fit: a - b sin(alpha)",
     )?;
     by_speed(
         Quantity::ReboundAngleMean,
         "Rebound angle: table cells and fitted law",
         "rebound angle [deg]",
-        "rebound_angle_vs_angle.svg",
+        FILES[2],
         "fit: asin((c - d sin alpha)/(a - b sin alpha))",
     )?;
 
@@ -311,7 +319,7 @@ pub fn write_all(dir: &Path, table: &SplashTable, fit: &SplashFit) -> anyhow::Re
         }
     }
     chart(
-        &dir.join("ejecta_vs_speed.svg"),
+        &dir.join(FILES[3]),
         "Number of ejecta: table cells and fitted law",
         "impact speed V [sqrt(g D)]",
         "N_ej per impact",

@@ -7,9 +7,6 @@
 
 mod common;
 
-use std::process::Stdio;
-use std::time::{Duration, Instant};
-
 use common::*;
 
 #[test]
@@ -96,24 +93,17 @@ fn a_running_build_is_named_not_called_an_earlier_one() {
     let sandbox = tempfile::tempdir().unwrap();
     let out = sandbox.path().join("t.h5");
     let cells = sandbox.path().join("t.h5.cells");
-    // one thread, so that the build runs for seconds after its manifest
-    let mut first = aeolian()
-        .args(["table", "--config", &table_test(), "--out"])
-        .arg(&out)
-        .env("RAYON_NUM_THREADS", "1")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let t = Instant::now();
-    while !cells.join("manifest.h5").exists() {
-        assert!(t.elapsed() < Duration::from_secs(120), "no manifest");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let config = table_test();
+    let out = out.to_str().unwrap();
+    let mut first = start(
+        sandbox.path(),
+        &["table", "--config", &config, "--out", out],
+        &cells.join("manifest.h5"),
+    );
     for extra in [&[][..], &["--resume"]] {
         let o = aeolian()
             .args(["table", "--config", &table_test(), "--out"])
-            .arg(&out)
+            .arg(out)
             .args(extra)
             .output()
             .unwrap();

@@ -132,6 +132,9 @@ fn impact_json_contract() {
             "2",
             "--beds",
             "2",
+            // --out is the trace's: written only with --trace
+            "--trace",
+            "0.1",
         ],
         &dir.path().join("impact.h5"),
         &[],
@@ -164,20 +167,8 @@ fn impact_json_contract() {
 /// `NaN` (it printed `restitution 0.569 (var NaN)`).
 #[test]
 fn one_impact_prints_no_nan() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("impact.h5");
     let o = aeolian(
-        &[
-            "impact",
-            "--speed",
-            "20",
-            "--angle",
-            "20",
-            "--impacts",
-            "1",
-            "--out",
-            out.to_str().unwrap(),
-        ],
+        &["impact", "--speed", "20", "--angle", "20", "--impacts", "1"],
         TINY,
     );
     let text = String::from_utf8_lossy(&o.stdout);

@@ -76,9 +76,10 @@ fn fit_prints_every_law_and_stores_it_beside_the_table() {
             "{f}"
         );
     }
-    // the human summary names every quantity with chi2/dof
+    // the human summary names every quantity with chi2/dof (the table
+    // rewritten with its fit: --in-place)
     let o = aeolian()
-        .args(["table", "fit", "--table"])
+        .args(["table", "fit", "--in-place", "--table"])
         .arg(&out)
         .output()
         .unwrap();

@@ -11,6 +11,9 @@ use crate::Common;
 use crate::config::Config;
 use crate::provenance;
 
+/// Where the bed goes without `--out`.
+pub const DEFAULT_OUT: &str = "out/bed.h5";
+
 #[derive(Debug, Clone, Args)]
 pub struct BedArgs {
     /// Index of the bed (its random stream): beds 0, 1, ... are independent.
@@ -23,7 +26,7 @@ fn go<const D: usize>(cfg: &Config, common: &Common, args: &BedArgs) -> anyhow::
     let mut rng = aeolian_core::rng::stream(cfg.seed, &[dem::bed::STREAM_BED, args.index]);
     let bed = dem::bed::prepare::<D>(&cfg.dem, &cfg.physics, &mut rng)?;
     let s = bed.summary(&cfg.physics);
-    let out = common.out_or("out/bed.h5");
+    let out = common.out_or(DEFAULT_OUT);
     bed.save(&out, &provenance(cfg))?;
     let secs = t.elapsed().as_secs_f64();
     if common.json {

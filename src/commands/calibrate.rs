@@ -28,6 +28,9 @@ use crate::config::Config;
 #[derive(Debug, Clone, Args)]
 pub struct CalibrateArgs {}
 
+/// Where the snippet goes without `--out`.
+pub const DEFAULT_OUT: &str = "out/calibration.toml";
+
 /// The TOML snippet written at `--out`.
 fn snippet(cfg: &Config, c: &dem::experiments::calibrate::Calibration) -> String {
     let k = &cfg.dem.calibrate;
@@ -56,7 +59,7 @@ fn go<const D: usize>(cfg: &Config, common: &Common) -> anyhow::Result<()> {
     let c = dem::experiments::calibrate::calibrate::<D>(&bed, &cfg.dem, p)?;
     let k = &cfg.dem.calibrate;
     let converged = (c.fixed_bed_restitution - k.target).abs() <= k.tolerance;
-    let out = common.out_or("out/calibration.toml");
+    let out = common.out_or(DEFAULT_OUT);
     aeolian_core::output::write_text_atomically(&out, &snippet(cfg, &c))?;
     let set = format!("--set dem.restitution={}", c.binary_restitution);
     let secs = t.elapsed().as_secs_f64();

@@ -12,6 +12,7 @@ use clap::Args;
 use rayon::prelude::*;
 use serde_json::json;
 
+use super::outputs::Outputs;
 use crate::Common;
 use crate::config::Config;
 use splash::build::{Beds, realization, to_record};
@@ -34,7 +35,8 @@ pub struct ImpactArgs {
     #[arg(long, default_value_t = 1)]
     pub beds: usize,
     /// Store positions and contact forces of the first impact every this many
-    /// sqrt(D/g) (> 0; HDF5, at --out).
+    /// sqrt(D/g) (> 0; HDF5, at --out, default out/impact_trace.h5; --out is
+    /// written only with --trace).
     #[arg(long)]
     pub trace: Option<f64>,
 }
@@ -62,6 +64,23 @@ impl ImpactArgs {
             )?;
         }
         Ok(())
+    }
+}
+
+/// Where the trace goes without `--out`.
+pub const DEFAULT_OUT: &str = "out/impact_trace.h5";
+
+/// The outputs: the trace with `--trace`. `--out` without `--trace` is
+/// refused: it would write nothing (the statistics are printed).
+pub fn outputs(common: &Common, a: &ImpactArgs) -> anyhow::Result<Outputs> {
+    match (a.trace, &common.out) {
+        (Some(_), _) => Ok(Outputs::file(common.out_or(DEFAULT_OUT))),
+        (None, Some(out)) => anyhow::bail!(
+            "--out {} is written only with --trace DT (the trace of the first impact, every DT \
+             sqrt(D/g)); add --trace, or drop --out (the statistics are printed)",
+            out.display()
+        ),
+        (None, None) => Ok(Outputs::default()),
     }
 }
 
@@ -100,7 +119,7 @@ fn go<const D: usize>(cfg: &Config, common: &Common, a: &ImpactArgs) -> anyhow::
     let psteps: u64 = results.iter().map(|(o, _)| o.particle_steps).sum();
     let s = splash::CellStats::from_records(&records, a.speed);
     if let Some(dt) = a.trace {
-        let out = common.out_or("out/impact_trace.h5");
+        let out = common.out_or(DEFAULT_OUT);
         let (_, tr) = dem::experiments::impact::run_impact(
             &beds.beds[0],
             &spec,

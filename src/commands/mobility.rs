@@ -97,6 +97,9 @@ fn sweep<const D: usize>(cfg: &Config, quiet: bool) -> anyhow::Result<Sweep> {
 
 /// Root attribute `format` of `mobility.h5`.
 pub const MOBILITY_FORMAT: &str = "aeolian bed mobility";
+/// Where the sweep goes without `--out` (its plot beside it, `.svg`).
+pub const DEFAULT_OUT: &str = "out/mobility.h5";
+
 /// Version of the layout (docs/hdf5.md).
 pub const MOBILITY_FORMAT_VERSION: u32 = 1;
 
@@ -207,7 +210,7 @@ fn write_svg<const D: usize>(path: &Path, s: &Sweep) -> anyhow::Result<()> {
 fn go<const D: usize>(cfg: &Config, common: &Common) -> anyhow::Result<()> {
     let t = std::time::Instant::now();
     let s = sweep::<D>(cfg, common.json)?;
-    let out = common.out_or("out/mobility.h5");
+    let out = common.out_or(DEFAULT_OUT);
     write_hdf5::<D>(&out, cfg, &s)?;
     let plot: PathBuf = out.with_extension("svg");
     write_svg::<D>(&plot, &s)?;

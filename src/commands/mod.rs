@@ -12,6 +12,7 @@ pub mod dims;
 pub mod hop;
 pub mod impact;
 pub mod mobility;
+pub mod outputs;
 pub mod run;
 pub mod seed_figures;
 pub mod shields;
@@ -45,40 +46,10 @@ pub enum Command {
     SplashValidation(splash_validation::SplashValidationArgs),
 }
 
-/// What `--out` names for a command.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OutKind {
-    /// A result file.
-    File,
-    /// A directory of result files.
-    Dir,
-}
-
-impl Command {
-    /// What this command's `--out` names.
-    pub fn out_kind(&self) -> OutKind {
-        match self {
-            Command::Run(_) | Command::Shields(_) | Command::SplashValidation(_) => OutKind::Dir,
-            _ => OutKind::File,
-        }
-    }
-}
-
-/// Refuse an explicit `--out` that cannot be written before any work starts
-/// (the error names the path and why).
-pub fn check_out(common: &Common, cmd: &Command) -> anyhow::Result<()> {
-    let Some(out) = &common.out else {
-        return Ok(());
-    };
-    match cmd.out_kind() {
-        OutKind::File => aeolian_core::output::check_output_path(out)?,
-        OutKind::Dir => aeolian_core::output::check_output_dir(out)?,
-    }
-    Ok(())
-}
-
 pub fn dispatch(common: &Common, cmd: &Command) -> anyhow::Result<()> {
-    check_out(common, cmd)?;
+    // every output checked before any work, then claimed (one lock over the
+    // set) for as long as the command runs
+    let _claim = outputs::claim(common, cmd)?;
     match cmd {
         Command::Run(a) => run::run(common, a),
         Command::Shields(a) => shields::run(common, a),

@@ -186,6 +186,9 @@ fn print_tables<const D: usize>(r: &Results<D>) {
     }
 }
 
+/// Where the results go without `--out` (the figures beside them).
+pub const DEFAULT_OUT: &str = "out/seed_figures/seed_figures.h5";
+
 fn go<const D: usize>(cfg: &Config, common: &Common, args: &SeedFiguresArgs) -> anyhow::Result<()> {
     let t = std::time::Instant::now();
     let mut cfg = cfg.clone();
@@ -194,7 +197,7 @@ fn go<const D: usize>(cfg: &Config, common: &Common, args: &SeedFiguresArgs) -> 
     }
     let plan = args.plan();
     plan.validate()?;
-    let out = common.out_or("out/seed_figures/seed_figures.h5");
+    let out = common.out_or(DEFAULT_OUT);
     let inputs = Inputs {
         physics: &cfg.physics,
         dem: &cfg.dem,

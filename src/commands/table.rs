@@ -18,8 +18,9 @@
 //!   the shards, byte for byte the one-machine build's file; a missing cell
 //!   or a cell of another build is refused and named.
 //! * `aeolian table status STORE...`: which cells are done, across the stores.
-//! * `aeolian table fit --table FILE [--out FILE] [--plots DIR]`: the
-//!   splash law fitted across the table's cells, stored in its file
+//! * `aeolian table fit --table FILE (--out FILE | --in-place) [--plots
+//!   DIR]`: the splash law fitted across the table's cells, stored with the
+//!   table in a new file, or in the table's own file with `--in-place`
 //!   (`table_fit.rs`).
 //! * `aeolian table slurm --shards N [--submit] [--partition P] [--time T]
 //!   [--cpus-per-task K] [--mem M]`: the job array plus merge job
@@ -34,11 +35,13 @@
 
 use std::path::{Path, PathBuf};
 
+use aeolian_core::input::{is_within, same_file};
 use clap::{Args, Subcommand};
 use serde_json::json;
 use splash::Shard;
 use splash::build::{Inputs, Plan, Target};
 
+use super::outputs::Outputs;
 use crate::Common;
 use crate::config::Config;
 
@@ -122,20 +125,91 @@ pub struct SlurmArgs {
 
 const DEFAULT_OUT: &str = "out/splash_table.h5";
 
-fn build<const D: usize>(cfg: &Config, common: &Common, a: &BuildArgs) -> anyhow::Result<()> {
-    let t = std::time::Instant::now();
+/// The build's plan: its target and its cell store.
+fn plan(common: &Common, a: &BuildArgs) -> Plan {
     let out = common.out_or(DEFAULT_OUT);
-    let plan = Plan {
-        target: match a.shard {
-            None => Target::Table(out.clone()),
-            Some(s) => Target::Shard(s),
-        },
+    Plan {
         cells_dir: a
             .cells_dir
             .clone()
             .unwrap_or_else(|| splash::default_cells_dir(&out, a.shard)),
+        target: match a.shard {
+            None => Target::Table(out),
+            Some(s) => Target::Shard(s),
+        },
         resume: a.resume,
-    };
+    }
+}
+
+/// The outputs of `aeolian table ...`, checked before any work: the table
+/// of a build (its cell store checked too: see [`Plan::check`]; a shard
+/// writes only its store, which has its own lock), of a merge (never inside
+/// an input store), of a fit; the scripts of a Slurm job.
+pub fn outputs(common: &Common, args: &TableArgs) -> anyhow::Result<Outputs> {
+    match &args.action {
+        None => {
+            let plan = plan(common, &args.build);
+            let outputs = match &plan.target {
+                Target::Table(out) => Outputs::file(out.clone()),
+                Target::Shard(_) => Outputs::default(),
+            };
+            outputs.check()?;
+            plan.check()?;
+            Ok(outputs)
+        }
+        Some(TableAction::Merge(a)) => merge_outputs(common, a),
+        Some(TableAction::Status(_)) => Ok(Outputs::default()),
+        Some(TableAction::Slurm(a)) => {
+            let (_, dir) = slurm_paths(common, a)?;
+            splash::slurm::check_job_dir(&dir)?;
+            if let Some(bin) = &a.aeolian {
+                check_executable(bin)?;
+            }
+            Ok(Outputs::dir(dir, &splash::slurm::FILES))
+        }
+        Some(TableAction::Fit(a)) => super::table_fit::outputs(common, a),
+    }
+}
+
+/// A merge's table: not inside one of its input stores, which are given
+/// once each.
+fn merge_outputs(common: &Common, a: &StoresArgs) -> anyhow::Result<Outputs> {
+    let out = common.out_or(DEFAULT_OUT);
+    for (i, store) in a.stores.iter().enumerate() {
+        if let Some(first) = a.stores[..i].iter().find(|s| same_file(s, store)) {
+            anyhow::bail!(
+                "the cell store {} is given twice (also as {}): give each shard's store once",
+                store.display(),
+                first.display()
+            );
+        }
+        if is_within(&out, store) {
+            anyhow::bail!(
+                "--out {} lies inside the input cell store {}: a merge writes the table outside \
+                 its stores",
+                out.display(),
+                store.display()
+            );
+        }
+    }
+    Ok(Outputs::file(out))
+}
+
+/// `--aeolian`: an executable regular file (the tasks would fail on
+/// anything else, after waiting in the queue).
+fn check_executable(bin: &Path) -> anyhow::Result<()> {
+    use std::os::unix::fs::PermissionsExt;
+    let meta = std::fs::metadata(bin);
+    aeolian_core::input::regular_file(bin, "--aeolian")?;
+    if meta.is_ok_and(|m| m.permissions().mode() & 0o111 == 0) {
+        anyhow::bail!("--aeolian {} is not executable", bin.display());
+    }
+    Ok(())
+}
+
+fn build<const D: usize>(cfg: &Config, common: &Common, a: &BuildArgs) -> anyhow::Result<()> {
+    let t = std::time::Instant::now();
+    let plan = plan(common, a);
     let provenance = crate::provenance_fixed_time(cfg);
     let inputs = Inputs {
         dem: &cfg.dem,
@@ -190,9 +264,6 @@ fn build<const D: usize>(cfg: &Config, common: &Common, a: &BuildArgs) -> anyhow
 
 fn merge(common: &Common, a: &StoresArgs) -> anyhow::Result<()> {
     let out = common.out_or(DEFAULT_OUT);
-    if out.is_dir() {
-        anyhow::bail!("--out {} is a directory: give a file path", out.display());
-    }
     let table = splash::merge(&a.stores)?;
     table.write_hdf5(&out)?;
     if common.json {
@@ -253,8 +324,8 @@ fn absolute(p: &Path) -> anyhow::Result<PathBuf> {
     Ok(std::path::absolute(p)?)
 }
 
-fn slurm(common: &Common, a: &SlurmArgs) -> anyhow::Result<()> {
-    let cfg = common.load_config()?;
+/// The table a Slurm job writes and its job directory (absolute).
+fn slurm_paths(common: &Common, a: &SlurmArgs) -> anyhow::Result<(PathBuf, PathBuf)> {
     let out = absolute(&common.out_or(DEFAULT_OUT))?;
     let dir = match &a.job_dir {
         Some(d) => absolute(d)?,
@@ -264,6 +335,12 @@ fn slurm(common: &Common, a: &SlurmArgs) -> anyhow::Result<()> {
             PathBuf::from(s)
         }
     };
+    Ok((out, dir))
+}
+
+fn slurm(common: &Common, a: &SlurmArgs) -> anyhow::Result<()> {
+    let cfg = common.load_config()?;
+    let (out, dir) = slurm_paths(common, a)?;
     let aeolian = match &a.aeolian {
         Some(p) => absolute(p)?,
         None => std::env::current_exe()?,

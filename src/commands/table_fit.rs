@@ -1,12 +1,13 @@
-//! `aeolian table fit --table FILE [--out FILE] [--plots DIR]`: fit the
-//! smooth splash law across the cells of a splash table
+//! `aeolian table fit --table FILE (--out FILE | --in-place) [--plots
+//! DIR]`: fit the smooth splash law across the cells of a splash table
 //! ([`splash::fit_table`], forms and method in `splash::fit` and
-//! docs/splash-validation.md, "The fitted splash law"), print every law
-//! with its parameters, their standard errors and `chi^2/dof`, and store
-//! the fit with the table (group `/fit`, docs/hdf5.md) at `--out` (default:
-//! the table file itself, rewritten atomically). With `--plots DIR` the
-//! fitted curves beside the table's cells (with standard errors) are
-//! written there as SVG (`src/fit_plot.rs`).
+//! docs/splash-validation.md, "The fitted splash law"), print every law with
+//! its parameters, their standard errors and `chi^2/dof`, and store the fit
+//! with the table (group `/fit`, docs/hdf5.md) in a new file at `--out`, or
+//! with `--in-place` in the table file itself (rewritten atomically); the
+//! table is never rewritten without `--in-place`. With `--plots DIR` the
+//! fitted curves beside the table's cells (with standard errors) are written
+//! there as SVG (`src/fit_plot.rs`).
 //!
 //! JSON keys: `table`, `file`, `plots` (directory or null), `laws` (one
 //! object per statistic: `quantity`, `form`, `formula`, `citation`,
@@ -21,28 +22,66 @@ use anyhow::Context;
 use clap::Args;
 use serde_json::{Map, json};
 
+use aeolian_core::input::same_file;
+
 use super::finite_or;
+use super::outputs::Outputs;
 use crate::Common;
 
 #[derive(Debug, Clone, Args)]
 pub struct FitArgs {
-    /// The splash table to fit (HDF5, docs/hdf5.md).
-    #[arg(long, default_value = "data/splash_table.h5")]
+    /// The splash table to fit (HDF5, docs/hdf5.md); it is read, and
+    /// rewritten only with --in-place.
+    #[arg(long)]
     pub table: PathBuf,
+    /// Store the fit in --table itself (rewritten atomically) instead of a
+    /// new file at --out.
+    #[arg(long)]
+    pub in_place: bool,
     /// Write plots of the fitted laws beside the table's cells to this directory.
     #[arg(long)]
     pub plots: Option<PathBuf>,
 }
 
+/// The file the table with its fit goes to: `--out` (a new file, never
+/// the table read), or with `--in-place` the table itself.
+fn destination(common: &Common, a: &FitArgs) -> anyhow::Result<PathBuf> {
+    let table = a.table.display();
+    match (&common.out, a.in_place) {
+        (Some(_), true) => anyhow::bail!(
+            "--out and --in-place exclude each other (--in-place rewrites --table {table})"
+        ),
+        (Some(out), false) if same_file(out, &a.table) => anyhow::bail!(
+            "--out {} is the --table file: pass --in-place to rewrite it, or give --out a new path",
+            out.display()
+        ),
+        (Some(out), false) => Ok(out.clone()),
+        (None, true) => Ok(a.table.clone()),
+        (None, false) => anyhow::bail!(
+            "give --out FILE (a new file: the table with its fit), or --in-place to rewrite \
+             --table {table}"
+        ),
+    }
+}
+
+/// The outputs: the table with its fit, and the plots; the table read must
+/// be a regular file (a FIFO would block the read forever).
+pub fn outputs(common: &Common, a: &FitArgs) -> anyhow::Result<Outputs> {
+    aeolian_core::input::regular_file(&a.table, "--table")?;
+    let out = Outputs::file(destination(common, a)?);
+    let out = match &a.plots {
+        Some(d) => out.and_files(crate::fit_plot::FILES.map(|n| d.join(n))),
+        None => out,
+    };
+    Ok(if a.in_place {
+        out
+    } else {
+        out.and_input("--table", &a.table)
+    })
+}
+
 pub fn run(common: &Common, a: &FitArgs) -> anyhow::Result<()> {
-    let out = common.out.clone().unwrap_or_else(|| a.table.clone());
-    if out.is_dir() {
-        anyhow::bail!("--out {} is a directory: give a file path", out.display());
-    }
-    if let Some(d) = &a.plots {
-        aeolian_core::output::check_output_dir(d)
-            .with_context(|| format!("--plots {}", d.display()))?;
-    }
+    let out = destination(common, a)?;
     let table = splash::SplashTable::read_hdf5(&a.table)
         .with_context(|| format!("reading the splash table (--table {})", a.table.display()))?;
     let fit = splash::fit_table(&table)

@@ -5,7 +5,8 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 /// The binary, ready for arguments: this build's, or the one that
 /// `AEOLIAN_TEST_BIN` names (to show that a test fails on an older build).
@@ -22,6 +23,29 @@ pub fn run_in(cwd: &Path, args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("run aeolian")
+}
+
+/// Start `aeolian ARGS` in `cwd` (one thread: it runs for seconds), and
+/// wait until `ready` exists.
+pub fn start(cwd: &Path, args: &[&str], ready: &Path) -> Child {
+    let child = aeolian()
+        .current_dir(cwd)
+        .args(args)
+        .env("RAYON_NUM_THREADS", "1")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    while !ready.exists() {
+        assert!(
+            t.elapsed() < Duration::from_secs(120),
+            "{} never appeared",
+            ready.display()
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child
 }
 
 /// A config of the repository, by file name (`table_test.toml`).

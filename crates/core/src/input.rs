@@ -86,9 +86,59 @@ pub fn read_text(path: &Path, what: &str, max_bytes: u64) -> io::Result<String> 
     Ok(text)
 }
 
+/// `p` absolute, with the deepest ancestor that exists resolved (links,
+/// `.` and `..`) and the rest appended.
+fn resolve(p: &Path) -> Option<std::path::PathBuf> {
+    let abs = std::path::absolute(p).ok()?;
+    let mut base = abs.as_path();
+    let mut rest = vec![];
+    while base.canonicalize().is_err() {
+        rest.push(base.file_name()?.to_owned());
+        base = base.parent()?;
+    }
+    let mut r = base.canonicalize().ok()?;
+    r.extend(rest.iter().rev());
+    Some(r)
+}
+
+/// Do `a` and `b` name one file or directory? The same (device, inode)
+/// when both exist (through links, `..` or another spelling), else the same
+/// resolved path.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (crate::lock::path_id(a), crate::lock::path_id(b)) {
+        (Some(x), Some(y)) => x == y,
+        (None, None) => resolve(a).is_some_and(|x| Some(x) == resolve(b)),
+        _ => false,
+    }
+}
+
+/// Is `inner` inside the directory `dir` (or `dir` itself), comparing the
+/// resolved paths?
+pub fn is_within(inner: &Path, dir: &Path) -> bool {
+    match (resolve(inner), resolve(dir)) {
+        (Some(i), Some(d)) => i.starts_with(d),
+        _ => false,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn one_file_under_two_names_is_recognised() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("t.h5");
+        std::fs::write(&f, "x").unwrap();
+        let sub = dir.path().join("sub");
+        std::fs::create_dir(&sub).unwrap();
+        assert!(same_file(&f, &sub.join("../t.h5")));
+        assert!(!same_file(&f, &sub));
+        assert!(same_file(&dir.path().join("new"), &sub.join("../new")));
+        assert!(is_within(&sub.join("x/y.h5"), &sub));
+        assert!(is_within(&dir.path().join("sub/../sub/m.h5"), &sub));
+        assert!(!is_within(&f, &sub));
+    }
 
     #[test]
     fn only_regular_files_are_read_and_only_up_to_the_cap() {

@@ -74,21 +74,29 @@ fn chart<'a>(
     }
 }
 
-/// Every figure beside `out` (see [`figure_path`]); the paths written.
+/// The figure names, `fig1_mobility` to `fig7_pdf_cdf`.
+pub const FIGURES: [&str; 7] = [
+    "fig1_mobility",
+    "fig2_grain_positions",
+    "fig3_contact_forces",
+    "fig4_ejecta_number",
+    "fig5_ejection_speed",
+    "fig6_ejection_angle",
+    "fig7_pdf_cdf",
+];
+
+/// The paths of every figure beside `out` (see [`figure_path`]).
+pub fn figure_paths(out: &Path) -> [PathBuf; 7] {
+    FIGURES.map(|name| figure_path(out, name))
+}
+
+/// Every figure beside `out` (see [`figure_paths`]); the paths written.
 pub fn write_all<const D: usize>(
     out: &Path,
     p: &aeolian_core::Physics,
     r: &Results<D>,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let files = [
-        figure_path(out, "fig1_mobility"),
-        figure_path(out, "fig2_grain_positions"),
-        figure_path(out, "fig3_contact_forces"),
-        figure_path(out, "fig4_ejecta_number"),
-        figure_path(out, "fig5_ejection_speed"),
-        figure_path(out, "fig6_ejection_angle"),
-        figure_path(out, "fig7_pdf_cdf"),
-    ];
+    let files = figure_paths(out);
     fig1::<D>(&files[0], r)?;
     fig2::<D>(&files[1], p, r)?;
     fig3::<D>(&files[2], p, r)?;

@@ -17,9 +17,10 @@
 
 mod realize;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use aeolian_core::Physics;
+use aeolian_core::input::same_file;
 use aeolian_core::output::Provenance;
 use dem::config::DemConfig;
 
@@ -116,12 +117,16 @@ impl Plan {
                     out.display()
                 )));
             }
-            if same_path(out, &self.cells_dir) {
-                return Err(SplashError::Invalid(format!(
-                    "the table output and the cell directory are the same path, {}: give \
-                     --cells-dir another directory",
-                    out.display()
-                )));
+            if same_file(out, &self.cells_dir) {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    format!(
+                        "the table output and the cell directory are the same path, {}: give \
+                         --cells-dir another directory",
+                        out.display()
+                    ),
+                )
+                .into());
             }
         }
         let state = classify(&self.cells_dir)?;
@@ -135,12 +140,6 @@ impl Plan {
         }
         Ok(())
     }
-}
-
-/// Do `a` and `b` name one path (after resolving what exists of them)?
-fn same_path(a: &Path, b: &Path) -> bool {
-    let resolve = |p: &Path| std::path::absolute(p).map(|p| p.canonicalize().unwrap_or(p));
-    a == b || matches!((resolve(a), resolve(b)), (Ok(x), Ok(y)) if x == y)
 }
 
 /// Run the build `plan` with `inputs` (dimension `D` of the DEM).
