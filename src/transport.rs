@@ -238,6 +238,14 @@ pub const SHIELDS_FORMAT: &str = "aeolian shields study";
 /// Version of the `run.h5` and `shields.h5` layouts (docs/hdf5.md).
 pub const TRANSPORT_FORMAT_VERSION: u32 = 2;
 
+/// `v` at a state with transport; NaN at `Q = 0` (no sustained saltation),
+/// where the statistics of the transport layer (its impacts, its share in
+/// reptation, the residual at a fixed point) are undefined (docs/hdf5.md,
+/// "Undefined values (NaN)").
+fn if_transport(x: &SteadyState, v: f64) -> f64 {
+    if x.transport_rate > 0.0 { v } else { f64::NAN }
+}
+
 /// Write a curve into group `g` (layout in docs/hdf5.md, "Transport runs"):
 /// every per-u* dataset over the coordinate `u_star`, the profiles over
 /// `u_star` and the height bins `z` (coordinate: bin centres) or edges
@@ -261,8 +269,8 @@ pub fn write_transport(g: &hdf5::Group, t: &Transport) -> anyhow::Result<()> {
         (
             "transport_rate_error",
             "1",
-            "relative standard error of Q",
-            &|x| x.transport_rate_error,
+            "relative standard error of Q (NaN without transport)",
+            &|x| if_transport(x, x.transport_rate_error),
         ),
         (
             "liftoff_rate",
@@ -270,14 +278,17 @@ pub fn write_transport(g: &hdf5::Group, t: &Transport) -> anyhow::Result<()> {
             "lift-off rate R per unit bed area",
             &|x| x.liftoff_rate,
         ),
-        ("mean_impact_speed", "m/s", "mean impact speed", &|x| {
-            x.mean_impact_speed
-        }),
+        (
+            "mean_impact_speed",
+            "m/s",
+            "mean impact speed (NaN without transport)",
+            &|x| if_transport(x, x.mean_impact_speed),
+        ),
         (
             "mean_impact_angle",
             "deg",
-            "mean impact angle below horizontal",
-            &|x| x.mean_impact_angle_deg,
+            "mean impact angle below horizontal (NaN without transport)",
+            &|x| if_transport(x, x.mean_impact_angle_deg),
         ),
         (
             "bed_fluid_stress",
@@ -306,8 +317,8 @@ pub fn write_transport(g: &hdf5::Group, t: &Transport) -> anyhow::Result<()> {
         (
             "replacement_residual",
             "1",
-            "replacement residual Lambda - 1 at the fixed point",
-            &|x| x.replacement_residual,
+            "replacement residual Lambda - 1 at the fixed point (NaN without transport)",
+            &|x| if_transport(x, x.replacement_residual),
         ),
         (
             "momentum_residual",
@@ -338,32 +349,32 @@ pub fn write_transport(g: &hdf5::Group, t: &Transport) -> anyhow::Result<()> {
         (
             "saltation_impact_speed",
             "m/s",
-            "mean impact speed of hops with apex at or above the reptation height",
-            &|x| x.split.saltation_impact_speed,
+            "mean impact speed of hops with apex at or above the reptation height (NaN if none)",
+            &|x| if_transport(x, x.split.saltation_impact_speed),
         ),
         (
             "saltation_impact_angle",
             "deg",
-            "mean impact angle of those hops",
-            &|x| x.split.saltation_impact_angle_deg,
+            "mean impact angle of those hops (NaN if none)",
+            &|x| if_transport(x, x.split.saltation_impact_angle_deg),
         ),
         (
             "reptation_impact_speed",
             "m/s",
-            "mean impact speed of hops below the reptation height",
-            &|x| x.split.reptation_impact_speed,
+            "mean impact speed of hops below the reptation height (NaN if none)",
+            &|x| if_transport(x, x.split.reptation_impact_speed),
         ),
         (
             "reptation_impact_angle",
             "deg",
-            "mean impact angle of those hops",
-            &|x| x.split.reptation_impact_angle_deg,
+            "mean impact angle of those hops (NaN if none)",
+            &|x| if_transport(x, x.split.reptation_impact_angle_deg),
         ),
         (
             "reptation_fraction",
             "1",
-            "share of Q carried in reptation",
-            &|x| x.split.reptation_fraction,
+            "share of Q carried in reptation (NaN without transport)",
+            &|x| if_transport(x, x.split.reptation_fraction),
         ),
         (
             "flux_efold_height",
