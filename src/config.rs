@@ -49,26 +49,63 @@ impl Config {
     }
 }
 
+/// Longest value of `--set` echoed whole in a message.
+const MAX_ECHO_CHARS: usize = 60;
+
 /// Parse the right-hand side of `--set key=value` as a TOML value; a bare word
-/// that is not valid TOML is taken as a string.
-fn parse_override_value(text: &str) -> toml::Value {
+/// that is not valid TOML is taken as a string, but a number TOML cannot
+/// hold (an integer beyond 64 bits, 100 000 digits) is refused as a number.
+fn parse_override_value(key: &str, text: &str) -> Result<toml::Value> {
     let doc = format!("v = {text}");
     match doc.parse::<toml::Table>() {
-        Ok(mut t) => t
+        Ok(mut t) => Ok(t
             .remove("v")
-            .unwrap_or(toml::Value::String(text.to_string())),
-        Err(_) => toml::Value::String(text.to_string()),
+            .unwrap_or(toml::Value::String(text.to_string()))),
+        Err(_) if looks_numeric(text) => bail!(
+            "--set {key}={}: not a number TOML holds: an integer is 64-bit, from \
+             -9223372036854775808 to 9223372036854775807, a float 64-bit (e.g. 1e300)",
+            aeolian_core::validate::shorten(text, MAX_ECHO_CHARS)
+        ),
+        Err(_) => Ok(toml::Value::String(text.to_string())),
     }
+}
+
+/// A deserialization error with the Rust type it names said in words
+/// (`expected usize` -> `expected usize (a whole number >= 0)`).
+fn plain_types(message: &str) -> String {
+    [
+        ("usize", "a whole number >= 0"),
+        ("u64", "a whole number >= 0"),
+        ("u32", "a whole number >= 0"),
+        ("i64", "a whole number"),
+        ("f64", "a number"),
+    ]
+    .iter()
+    .fold(message.to_string(), |m, (ty, words)| {
+        m.replace(
+            &format!("expected {ty}"),
+            &format!("expected {ty} ({words})"),
+        )
+    })
+}
+
+/// Does `text` look like a number (digits with a sign, a point, an exponent)?
+fn looks_numeric(text: &str) -> bool {
+    let t = text.trim_start_matches(['+', '-']);
+    t.starts_with(|c: char| c.is_ascii_digit())
+        && t.chars()
+            .all(|c| c.is_ascii_digit() || "._eE+-".contains(c))
 }
 
 /// Apply one `section.key=value` override to a TOML tree.
 pub fn apply_override(root: &mut toml::Table, spec: &str) -> Result<()> {
+    let shown = aeolian_core::validate::shorten(spec, MAX_ECHO_CHARS);
     let Some((path, value)) = spec.split_once('=') else {
-        bail!("--set `{spec}`: expected `section.key=value`");
+        bail!("--set `{shown}`: expected `section.key=value`");
     };
     let keys: Vec<&str> = path.trim().split('.').collect();
     if keys.iter().any(|k| k.is_empty()) {
-        bail!("--set `{spec}`: empty key in `{path}`");
+        bail!("--set `{shown}`: empty key");
     }
     let mut table = root;
     for k in &keys[..keys.len() - 1] {
@@ -77,12 +114,12 @@ pub fn apply_override(root: &mut toml::Table, spec: &str) -> Result<()> {
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
         table = match entry {
             toml::Value::Table(t) => t,
-            _ => bail!("--set `{spec}`: `{k}` is not a section"),
+            _ => bail!("--set `{shown}`: `{k}` is not a section"),
         };
     }
     table.insert(
         keys[keys.len() - 1].to_string(),
-        parse_override_value(value.trim()),
+        parse_override_value(path.trim(), value.trim())?,
     );
     Ok(())
 }
@@ -93,8 +130,7 @@ pub fn apply_override(root: &mut toml::Table, spec: &str) -> Result<()> {
 pub fn load(path: Option<&Path>, overrides: &[String]) -> Result<Config> {
     let (text, name) = match path {
         Some(p) => (
-            std::fs::read_to_string(p)
-                .with_context(|| format!("reading config {}", p.display()))?,
+            aeolian_core::input::read_text(p, "--config", MAX_CONFIG_BYTES)?,
             p.display().to_string(),
         ),
         None => (
@@ -102,7 +138,25 @@ pub fn load(path: Option<&Path>, overrides: &[String]) -> Result<Config> {
             "built-in default config".to_string(),
         ),
     };
-    from_text(&text, &name, overrides)
+    let cfg = from_text(&text, &name, overrides)?;
+    check_table_file(&cfg)?;
+    Ok(cfg)
+}
+
+/// Largest config file read (`--config /dev/zero` read until memory ran
+/// out): a hundred times the largest config in configs/.
+pub const MAX_CONFIG_BYTES: u64 = 1 << 20;
+
+/// The splash table a config reads (`steady.table`), when it exists, must
+/// be a regular file: HDF5 would block forever opening a FIFO.
+fn check_table_file(cfg: &Config) -> Result<()> {
+    if cfg.steady.splash.reads_table() {
+        let p = steady::config::resolve_table(&cfg.steady.table);
+        if std::fs::metadata(&p).is_ok() {
+            aeolian_core::input::regular_file(&p, "steady.table")?;
+        }
+    }
+    Ok(())
 }
 
 /// [`load`] from TOML text; `name` is used in error messages.
@@ -116,10 +170,20 @@ pub fn from_text(text: &str, name: &str, overrides: &[String]) -> Result<Config>
     let source = if overrides.is_empty() {
         name.to_string()
     } else {
-        let sets: Vec<String> = overrides.iter().map(|o| format!("--set {o}")).collect();
+        let sets: Vec<String> = overrides
+            .iter()
+            .map(|o| {
+                format!(
+                    "--set {}",
+                    aeolian_core::validate::shorten(o, MAX_ECHO_CHARS)
+                )
+            })
+            .collect();
         format!("{name} with {}", sets.join(" "))
     };
-    let cfg: Config = Config::deserialize(tree).with_context(|| format!("in {source}"))?;
+    let cfg: Config = Config::deserialize(tree)
+        .map_err(|e| anyhow::anyhow!(plain_types(&e.to_string())))
+        .with_context(|| format!("in {source}"))?;
     cfg.validate().with_context(|| format!("in {source}"))?;
     Ok(cfg)
 }

@@ -99,7 +99,12 @@ fn main() -> std::process::ExitCode {
     match commands::dispatch(&cli.common, &cli.command) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // a value echoed back is shortened (a 100 000-digit --set, a
+            // 309-digit 1e308)
+            eprintln!(
+                "error: {}",
+                aeolian_core::validate::shorten_message(&format!("{e:#}"))
+            );
             std::process::ExitCode::FAILURE
         }
     }

@@ -33,7 +33,8 @@ pub struct HopArgs {
     /// Friction velocity u* [m/s] of the log-law wind (>= 0).
     #[arg(long, allow_negative_numbers = true)]
     pub u_star: f64,
-    /// Lift-off speed [m/s] (the mean speed with --ensemble).
+    /// Lift-off speed [m/s] (the mean speed with --ensemble), in (0, 1000],
+    /// with --speed x sin(--angle) >= 1e-6 m/s.
     #[arg(long, allow_negative_numbers = true)]
     pub speed: f64,
     /// Lift-off angle [deg] from the horizontal, in (0, 180).
@@ -67,6 +68,12 @@ pub const MAX_LIFTOFF_SPEED: f64 = 1000.0;
 pub fn max_spin(diameter: f64) -> f64 {
     2.0 * MAX_LIFTOFF_SPEED / diameter
 }
+/// Smallest vertical lift-off speed `--speed x sin(--angle)` \[m/s\]: a
+/// slower grain rises less than 5e-14 m (2e-10 D for 250 um sand) for less
+/// than 2e-7 s, no hop at all; around 1e-14 m/s the integrator no longer
+/// resolves the flight (its time steps reach f64 resolution: flight time 0,
+/// impact angle of the wrong sign).
+pub const MIN_VERTICAL_LIFTOFF_SPEED: f64 = 1e-6;
 /// Largest `--ensemble` (the hops are kept in memory; 10^8 hops is ~10 GB).
 pub const MAX_ENSEMBLE: usize = 100_000_000;
 
@@ -87,6 +94,23 @@ impl HopArgs {
         )?;
         validate::left_open("--speed", self.speed, 0.0, MAX_LIFTOFF_SPEED)?;
         validate::open("--angle", self.angle, 0.0, 180.0)?;
+        let vz = self.speed * self.angle.to_radians().sin();
+        if !(vz >= MIN_VERTICAL_LIFTOFF_SPEED) {
+            return Err(aeolian_core::ConfigError::new(
+                "--speed x sin(--angle)",
+                format!(
+                    "{} m/s (--speed {} at --angle {})",
+                    validate::number(vz),
+                    validate::number(self.speed),
+                    validate::number(self.angle)
+                ),
+                format!(
+                    ">= {} m/s: a slower lift-off rises less than 5e-14 m for less than 2e-7 s, \
+                     below what the integrator resolves as a hop",
+                    validate::number(MIN_VERTICAL_LIFTOFF_SPEED)
+                ),
+            ));
+        }
         let max = max_spin(physics.diameter);
         validate::closed("--spin", self.spin, -max, max)?;
         validate::count(

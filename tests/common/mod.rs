@@ -131,3 +131,36 @@ pub fn mkfifo(path: &Path) {
     let s = Command::new("mkfifo").arg(path).status().expect("mkfifo");
     assert!(s.success(), "mkfifo {}", path.display());
 }
+
+/// Run `aeolian ARGS` in `cwd`; `None` (after killing it) if it has not
+/// ended within `secs` seconds: it hung. (Its output goes to files, so that
+/// a long message cannot fill a pipe and stall it.)
+pub fn run_within(cwd: &Path, args: &[&str], secs: u64) -> Option<Output> {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let file = |name: &str| std::fs::File::create(dir.path().join(name)).expect("a file");
+    let mut child = aeolian()
+        .current_dir(cwd)
+        .args(args)
+        .stdout(file("stdout"))
+        .stderr(file("stderr"))
+        .spawn()
+        .expect("run aeolian");
+    let t = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if t.elapsed() > Duration::from_secs(secs) {
+            child.kill().ok();
+            child.wait().ok();
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let read = |name: &str| std::fs::read(dir.path().join(name)).unwrap_or_default();
+    Some(Output {
+        status,
+        stdout: read("stdout"),
+        stderr: read("stderr"),
+    })
+}

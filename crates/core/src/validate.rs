@@ -56,6 +56,36 @@ pub fn shorten(text: &str, max: usize) -> String {
     format!("{head}... ({n} characters)")
 }
 
+/// Longest number a message spells out in decimals; a longer one (`1e308`
+/// printed by `Display` has 309 digits) is shown as [`number`] shows it.
+const MAX_NUMBER_CHARS: usize = 24;
+
+/// Longest word a message echoes whole; a longer one is [`shorten`]ed.
+const MAX_WORD_CHARS: usize = 100;
+
+/// `message` with every overlong word made short: a number of more than 24
+/// characters in scientific notation ([`number`]), any other word of more
+/// than 100 characters (a value echoed back, quotes and all) [`shorten`]ed.
+/// For the last line of defence, the error a command prints.
+pub fn shorten_message(message: &str) -> String {
+    let edge = |c: char| "\"'`()[]{},;:".contains(c);
+    message
+        .split(' ')
+        .map(|word| {
+            let core = word.trim_matches(edge);
+            let n = core.chars().count();
+            let numeric = core.chars().all(|c| c.is_ascii_digit() || "+-.eE".contains(c));
+            let short = match core.parse::<f64>() {
+                Ok(v) if numeric && n > MAX_NUMBER_CHARS => number(v),
+                _ if n > MAX_WORD_CHARS => shorten(core, MAX_WORD_CHARS / 2),
+                _ => return word.to_string(),
+            };
+            word.replacen(core, &short, 1)
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// `v` finite and `> 0`.
 pub fn positive(field: &str, v: f64) -> Valid {
     if v.is_finite() && v > 0.0 {
@@ -173,6 +203,20 @@ fn axis_of(field: &str, values: &[f64], check: impl Fn(&str, f64) -> Valid) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn overlong_words_of_a_message_are_shortened() {
+        let big = format!("{}", 1e308);
+        assert_eq!(big.len(), 309);
+        assert_eq!(
+            shorten_message(&format!("stored {big}, recomputed 2.5: bad")),
+            "stored 1e308, recomputed 2.5: bad"
+        );
+        let digits = "9".repeat(100_000);
+        let m = shorten_message(&format!("invalid type: string \"{digits}x\", expected usize"));
+        assert!(m.len() < 200 && m.contains("(100001 characters)"), "{m}");
+        assert_eq!(shorten_message("a b  c"), "a b  c");
+    }
 
     #[test]
     fn long_text_is_shortened_with_its_length() {

@@ -150,6 +150,7 @@ impl CellStore {
                 _lock: Some(lock),
             });
         }
+        aeolian_core::input::regular_file(&path, "the manifest")?;
         let stored = read_manifest(&path)?;
         let mut diff = ProvenanceDiff::between(&stored.provenance, &provenance);
         if stored.axes != *axes {
@@ -189,6 +190,8 @@ impl CellStore {
                 dir.display()
             )));
         }
+        // HDF5 would block forever opening a FIFO
+        aeolian_core::input::regular_file(&path, "the manifest")?;
         Ok(Self {
             dir: dir.to_path_buf(),
             manifest: read_manifest(&path)?,
@@ -353,6 +356,7 @@ impl CellStore {
     /// [`Self::load`], with the provenance stored in the cell file.
     pub fn load_with_provenance(&self, cell: usize) -> Result<(Vec<ImpactRecord>, Provenance)> {
         let path = self.cell_path(cell);
+        aeolian_core::input::regular_file(&path, "the cell file")?;
         let f = CellFile::read(&path)
             .map_err(|e| SplashError::Invalid(format!("cell file {}: {e}", path.display())))?;
         let node = self.axes().node(cell);
