@@ -14,6 +14,7 @@ fn shipped() -> PathBuf {
 
 #[test]
 fn fit_prints_every_law_and_stores_it_beside_the_table() {
+    let before = std::fs::read(shipped()).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("fitted.h5");
     let plots = dir.path().join("plots");
@@ -58,7 +59,10 @@ fn fit_prints_every_law_and_stores_it_beside_the_table() {
         fit.law(splash::Quantity::ReboundProbability).params[0],
         p.as_f64().unwrap()
     );
-    assert_eq!(splash::SplashFit::read_hdf5(&shipped()).unwrap(), None);
+    assert!(
+        std::fs::read(shipped()).unwrap() == before,
+        "the input table was rewritten"
+    );
     // (SplashTable's equality counts NaN statistics as equal)
     let (a, b) = (
         splash::SplashTable::read_hdf5(&out).unwrap(),
