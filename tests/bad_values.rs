@@ -146,3 +146,44 @@ fn a_hop_below_what_the_integrator_resolves_is_refused() {
         "a slow hop above the bound",
     );
 }
+
+#[test]
+fn a_large_allocation_under_ulimit_v_is_refused_not_aborted() {
+    // finding 10: the guard read only MemAvailable; a table declaring 6e8
+    // ejecta (9.6 GB) under `ulimit -v 8000000` aborted with rc 134
+    let sandbox = tempfile::tempdir().unwrap();
+    let p = sandbox.path().join("table.h5");
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/data/splash_table.h5"),
+        &p,
+    )
+    .unwrap();
+    let f = hdf5::File::open_rw(&p).unwrap();
+    let g = f.group("samples").unwrap();
+    g.unlink("ejecta_velocity").unwrap();
+    g.new_dataset::<f64>()
+        .shape([600_000_000usize, 2])
+        .create("ejecta_velocity")
+        .unwrap();
+    // the offsets agree: the last impact holds the 6e8 ejecta
+    let offsets = g.dataset("ejecta_offsets").unwrap();
+    let mut o: Vec<u64> = offsets.read_raw().unwrap();
+    *o.last_mut().unwrap() = 600_000_000;
+    offsets.write_raw(&o).unwrap();
+    drop((offsets, g));
+    f.close().unwrap();
+    let set = format!("steady.table=\"{}\"", p.display());
+    let bin = aeolian().get_program().to_owned();
+    let o = std::process::Command::new("sh")
+        .args(["-c", "ulimit -v 8000000 && exec \"$0\" \"$@\""])
+        .arg(bin)
+        .args(["run", "--set", &set])
+        .current_dir(sandbox.path())
+        .output()
+        .unwrap();
+    refused(
+        &o,
+        "a 9.6 GB table under ulimit -v 8000000",
+        &["samples/ejecta_velocity", "RLIMIT_AS"],
+    );
+}

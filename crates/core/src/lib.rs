@@ -19,14 +19,16 @@
 //!   a directory of results, a cell store).
 //! * [`h5`]: the one HDF5 writing module: format attributes, provenance,
 //!   byte-reproducible files, netCDF-4 dimension scales, units.
-//! * [`memory`]: size estimates checked against the machine's memory before
-//!   a large allocation.
+//! * [`memory`]: size estimates checked before a large allocation against
+//!   the smallest of the machine's memory and the process's limits
+//!   ([`memlimits`]: rlimits, cgroup, Slurm).
 //!
 //! It owns no model: no contact law, no wind, no splash statistics.
 
 pub mod h5;
 pub mod input;
 pub mod lock;
+pub mod memlimits;
 pub mod memory;
 pub mod output;
 pub mod physics;

@@ -1,6 +1,9 @@
-//! Memory estimates checked against the machine before a large allocation,
-//! so that a size taken from user input or from a file is refused with the
-//! estimate in the message instead of aborting the process.
+//! Memory estimates checked before a large allocation against the smallest
+//! bound on what this process may still take (the machine's available
+//! memory, the process's rlimits, its cgroup, its Slurm allocation:
+//! [`crate::memlimits`]), so that a size taken from user input or from a
+//! file is refused with the estimate and the bound in the message instead
+//! of aborting the process.
 
 use crate::ConfigError;
 
@@ -12,19 +15,25 @@ pub const USABLE_FRACTION: f64 = 0.8;
 /// 4 GiB, a small workstation.
 pub const FALLBACK_AVAILABLE_BYTES: u64 = 4 << 30;
 
-/// Bytes the system reports available (`MemAvailable` of `/proc/meminfo`),
-/// or [`FALLBACK_AVAILABLE_BYTES`].
-pub fn available_bytes() -> u64 {
-    std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|s| parse_meminfo(&s))
-        .unwrap_or(FALLBACK_AVAILABLE_BYTES)
+/// The smallest bound on the memory this process may still take
+/// ([`crate::memlimits::bounds`]: the machine's `MemAvailable`, the
+/// process's `RLIMIT_AS` and `RLIMIT_DATA`, its cgroup's limit, the Slurm
+/// allocation), and what it is; [`FALLBACK_AVAILABLE_BYTES`] where nothing
+/// says.
+pub fn available() -> (u64, String) {
+    crate::memlimits::bounds()
+        .into_iter()
+        .min_by_key(|b| b.bytes)
+        .map(|b| (b.bytes, b.source))
+        .unwrap_or((
+            FALLBACK_AVAILABLE_BYTES,
+            "the memory assumed where the system does not say".to_string(),
+        ))
 }
 
-fn parse_meminfo(s: &str) -> Option<u64> {
-    let line = s.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb.saturating_mul(1024))
+/// The bytes of [`available`].
+pub fn available_bytes() -> u64 {
+    available().0
 }
 
 /// `bytes` in human units (`1.5 GB`).
@@ -48,6 +57,18 @@ pub fn check_against(
     bytes: f64,
     available: u64,
 ) -> Result<(), ConfigError> {
+    check_under(field, what, bytes, available, "available on this machine")
+}
+
+/// [`check_against`] with the bound's source in the message (`available
+/// under ...`).
+fn check_under(
+    field: &str,
+    what: &str,
+    bytes: f64,
+    available: u64,
+    under: &str,
+) -> Result<(), ConfigError> {
     let limit = USABLE_FRACTION * available as f64;
     if bytes.is_finite() && bytes <= limit {
         Ok(())
@@ -56,7 +77,7 @@ pub fn check_against(
             field,
             format!("{what}, about {} of memory", human(bytes)),
             format!(
-                "at most {} ({:.0} % of the {} available on this machine)",
+                "at most {} ({:.0} % of the {} {under})",
                 human(limit),
                 100.0 * USABLE_FRACTION,
                 human(available as f64)
@@ -65,14 +86,23 @@ pub fn check_against(
     }
 }
 
-/// [`check_against`] this machine's [`available_bytes`].
+/// [`check_against`] the smallest bound on this process's memory
+/// ([`available`]), named in the message. Call it before each large
+/// allocation.
 pub fn check(field: &str, what: &str, bytes: f64) -> Result<(), ConfigError> {
-    check_against(field, what, bytes, available_bytes())
+    let (bytes_available, source) = available();
+    let under = if source.starts_with("MemAvailable") {
+        "available on this machine".to_string()
+    } else {
+        format!("available to this process under {source}")
+    };
+    check_under(field, what, bytes, bytes_available, &under)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::memlimits::parse_meminfo;
 
     #[test]
     fn meminfo_is_parsed_in_kibibytes() {
