@@ -95,7 +95,7 @@ impl HopArgs {
         validate::left_open("--speed", self.speed, 0.0, MAX_LIFTOFF_SPEED)?;
         validate::open("--angle", self.angle, 0.0, 180.0)?;
         let vz = self.speed * self.angle.to_radians().sin();
-        if !(vz >= MIN_VERTICAL_LIFTOFF_SPEED) {
+        if vz.is_nan() || vz < MIN_VERTICAL_LIFTOFF_SPEED {
             return Err(aeolian_core::ConfigError::new(
                 "--speed x sin(--angle)",
                 format!(

@@ -106,6 +106,16 @@ pub fn check_output_dir(dir: &Path) -> io::Result<()> {
                     ),
                 ));
             }
+            Err(_) if std::fs::symlink_metadata(&d).is_ok() => {
+                return Err(io::Error::new(
+                    io::ErrorKind::NotFound,
+                    format!(
+                        "{} is a symbolic link to nothing: it cannot hold the output {}",
+                        d.display(),
+                        dir.display()
+                    ),
+                ));
+            }
             Err(e)
                 if matches!(
                     e.kind(),
