@@ -96,6 +96,19 @@ pub enum Entry {
     Other,
 }
 
+impl Entry {
+    /// A short description for messages (not the bytes).
+    pub fn brief(e: Option<&Entry>) -> String {
+        match e {
+            None => "absent".into(),
+            Some(Entry::File(b)) => format!("a file of {} bytes", b.len()),
+            Some(Entry::Dir) => "a directory".into(),
+            Some(Entry::Link(t)) => format!("a link to {}", t.display()),
+            Some(Entry::Other) => "a FIFO, socket or device".into(),
+        }
+    }
+}
+
 /// Every entry below `root` (not following links), by path relative to it.
 pub fn snapshot(root: &Path) -> BTreeMap<PathBuf, Entry> {
     let mut out = BTreeMap::new();
@@ -133,18 +146,24 @@ pub fn mkfifo(path: &Path) {
 }
 
 /// Run `aeolian ARGS` in `cwd`; `None` (after killing it) if it has not
-/// ended within `secs` seconds: it hung. (Its output goes to files, so that
-/// a long message cannot fill a pipe and stall it.)
+/// ended within `secs` seconds: it hung.
 pub fn run_within(cwd: &Path, args: &[&str], secs: u64) -> Option<Output> {
+    let mut cmd = aeolian();
+    cmd.current_dir(cwd).args(args);
+    command_within(cmd, secs)
+}
+
+/// Run `cmd`; `None` (after killing it) if it has not ended within `secs`
+/// seconds. (Its output goes to files, so that a long message cannot fill a
+/// pipe and stall it.)
+pub fn command_within(mut cmd: Command, secs: u64) -> Option<Output> {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let file = |name: &str| std::fs::File::create(dir.path().join(name)).expect("a file");
-    let mut child = aeolian()
-        .current_dir(cwd)
-        .args(args)
+    let mut child = cmd
         .stdout(file("stdout"))
         .stderr(file("stderr"))
         .spawn()
-        .expect("run aeolian");
+        .expect("run the command");
     let t = Instant::now();
     let status = loop {
         if let Some(status) = child.try_wait().expect("wait") {
