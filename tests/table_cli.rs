@@ -285,10 +285,13 @@ fn slurm_scripts_parse_and_carry_the_resources() {
     assert!(text.contains("--resume"), "{text}");
     let merge = std::fs::read_to_string(path("merge_script")).unwrap();
     assert!(merge.contains("--partition=short") && merge.contains("table merge"));
+    // the merge reads the stores from a list (not its command line)
+    assert!(merge.contains("--stores-from"), "{merge}");
+    let list = std::fs::read_to_string(path("stores_list")).unwrap();
     for k in 0..5 {
         assert!(
-            merge.contains(&format!("t.h5.shard-{k}-of-5.cells")),
-            "{merge}"
+            list.contains(&format!("t.h5.shard-{k}-of-5.cells")),
+            "{list}"
         );
     }
     let submit = std::fs::read_to_string(path("submit_script")).unwrap();

@@ -14,9 +14,10 @@
 //!   directory if that empties it.
 //! * `aeolian table --shard K/N [--resume]`: only the cells `c % N == K`, into
 //!   the store `<out>.shard-K-of-N.cells/` (kept).
-//! * `aeolian table merge --out FILE STORE...`: the table from the stores of
-//!   the shards, byte for byte the one-machine build's file; a missing cell
-//!   or a cell of another build is refused and named.
+//! * `aeolian table merge --out FILE [--stores-from LIST] STORE...`: the
+//!   table from the stores of the shards (given, or listed in LIST, one a
+//!   line), byte for byte the one-machine build's file; a missing cell or a
+//!   cell of another build is refused and named.
 //! * `aeolian table status STORE...`: which cells are done, across the stores.
 //! * `aeolian table fit --table FILE (--out FILE | --in-place) [--plots
 //!   DIR]`: the splash law fitted across the table's cells, stored with the
@@ -31,7 +32,8 @@
 //! `resumed_cells`; merge: `file`, `cells`, `impacts`, `stores`; status:
 //! `cells`, `done`, `missing` (cell indices), `stores` (each `path`, `shard`,
 //! `cells`, `done`); slurm: `config`, `shards_script`, `merge_script`,
-//! `submit_script`, `array_job`, `merge_job` (null without `--submit`).
+//! `submit_script`, `stores_list`, `array_job`, `merge_job` (null without
+//! `--submit`).
 
 use std::path::{Path, PathBuf};
 
@@ -91,8 +93,41 @@ pub enum TableAction {
 #[derive(Debug, Clone, Args)]
 pub struct StoresArgs {
     /// Cell stores (`<out>.shard-K-of-N.cells` directories).
-    #[arg(required = true, value_name = "STORE")]
+    #[arg(required_unless_present = "stores_from", value_name = "STORE")]
     pub stores: Vec<PathBuf>,
+    /// Also the stores listed in FILE, one a line (`#` lines skipped;
+    /// relative paths from FILE's directory), as `table slurm` writes them
+    /// (a command line holds only so many).
+    #[arg(long, value_name = "FILE")]
+    pub stores_from: Option<PathBuf>,
+}
+
+/// Largest `--stores-from` list read: a million stores of 250-byte paths.
+const MAX_STORE_LIST_BYTES: u64 = 1 << 28;
+
+impl StoresArgs {
+    /// The stores of the command line, then those of `--stores-from`.
+    pub fn list(&self) -> anyhow::Result<Vec<PathBuf>> {
+        let mut all = self.stores.clone();
+        if let Some(file) = &self.stores_from {
+            let text = aeolian_core::input::read_text(file, "--stores-from", MAX_STORE_LIST_BYTES)?;
+            let base = file.parent().unwrap_or(Path::new(""));
+            all.extend(
+                text.lines()
+                    .map(str::trim)
+                    .filter(|l| !l.is_empty() && !l.starts_with('#'))
+                    .map(|l| base.join(l)),
+            );
+        }
+        if all.len() > splash::MAX_SHARDS {
+            anyhow::bail!(
+                "{} cell stores given: at most {} (one per shard)",
+                all.len(),
+                splash::MAX_SHARDS
+            );
+        }
+        Ok(all)
+    }
 }
 
 #[derive(Debug, Clone, Args)]
@@ -175,8 +210,9 @@ pub fn outputs(common: &Common, args: &TableArgs) -> anyhow::Result<Outputs> {
 /// once each.
 fn merge_outputs(common: &Common, a: &StoresArgs) -> anyhow::Result<Outputs> {
     let out = common.out_or(DEFAULT_OUT);
-    for (i, store) in a.stores.iter().enumerate() {
-        if let Some(first) = a.stores[..i].iter().find(|s| same_file(s, store)) {
+    let stores = a.list()?;
+    for (i, store) in stores.iter().enumerate() {
+        if let Some(first) = stores[..i].iter().find(|s| same_file(s, store)) {
             anyhow::bail!(
                 "the cell store {} is given twice (also as {}): give each shard's store once",
                 store.display(),
@@ -264,21 +300,22 @@ fn build<const D: usize>(cfg: &Config, common: &Common, a: &BuildArgs) -> anyhow
 
 fn merge(common: &Common, a: &StoresArgs) -> anyhow::Result<()> {
     let out = common.out_or(DEFAULT_OUT);
-    let table = splash::merge(&a.stores)?;
+    let stores = a.list()?;
+    let table = splash::merge(&stores)?;
     table.write_hdf5(&out)?;
     if common.json {
         super::print_json(&json!({
             "file": out.display().to_string(),
             "cells": table.axes().len(),
             "impacts": table.n_impacts(),
-            "stores": a.stores.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+            "stores": stores.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         }));
     } else {
         println!(
             "merged {} cells ({} impacts) from {} stores into {}",
             table.axes().len(),
             table.n_impacts(),
-            a.stores.len(),
+            stores.len(),
             out.display()
         );
     }
@@ -286,7 +323,7 @@ fn merge(common: &Common, a: &StoresArgs) -> anyhow::Result<()> {
 }
 
 fn status(common: &Common, a: &StoresArgs) -> anyhow::Result<()> {
-    let st = splash::status(&a.stores)?;
+    let st = splash::status(&a.list()?)?;
     if common.json {
         super::print_json(&json!({
             "cells": st.axes.len(),
@@ -349,6 +386,7 @@ fn slurm(common: &Common, a: &SlurmArgs) -> anyhow::Result<()> {
         aeolian,
         config_toml: cfg.to_toml(),
         shards: a.shards,
+        cells: cfg.table.axes().len(),
         out,
         dir,
         partition: a.partition.clone(),
@@ -368,6 +406,7 @@ fn slurm(common: &Common, a: &SlurmArgs) -> anyhow::Result<()> {
             "shards_script": w.shards.display().to_string(),
             "merge_script": w.merge.display().to_string(),
             "submit_script": w.submit.display().to_string(),
+            "stores_list": w.stores.display().to_string(),
             "array_job": ids.as_ref().map(|i| i.array.clone()),
             "merge_job": ids.as_ref().map(|i| i.merge.clone()),
         }));

@@ -29,8 +29,10 @@ pub struct Job {
     pub aeolian: PathBuf,
     /// The resolved config (TOML) the shards load.
     pub config_toml: String,
-    /// Number of shards (array tasks), in `[1, MAX_SHARDS]`.
+    /// Number of shards (array tasks), in `[1, min(cells, MAX_SHARDS)]`.
     pub shards: usize,
+    /// Cells of the table's grid (a shard beyond them would hold none).
+    pub cells: usize,
     /// The table file the merge writes (absolute).
     pub out: PathBuf,
     /// Where the scripts, the config and the logs go (absolute).
@@ -47,7 +49,13 @@ pub struct Job {
 }
 
 /// The files [`Job::write`] writes into the job directory.
-pub const FILES: [&str; 4] = ["config.toml", "shards.sbatch", "merge.sbatch", "submit.sh"];
+pub const FILES: [&str; 5] = [
+    "config.toml",
+    "shards.sbatch",
+    "merge.sbatch",
+    "submit.sh",
+    "stores.txt",
+];
 
 /// The line every file [`Job::write`] writes carries: a file of the job
 /// directory without it is the user's, and is never replaced.
@@ -94,6 +102,8 @@ pub struct Written {
     pub shards: PathBuf,
     pub merge: PathBuf,
     pub submit: PathBuf,
+    /// The list of the shards' cell stores the merge reads.
+    pub stores: PathBuf,
 }
 
 /// Quote `s` for a POSIX shell (single quotes).
@@ -126,7 +136,19 @@ pub const MAX_CPUS_PER_TASK: usize = 1024;
 impl Job {
     /// Check every option before anything is written.
     pub fn validate(&self) -> Result<()> {
-        aeolian_core::validate::count("--shards", self.shards, 1, MAX_SHARDS)?;
+        let most = self.cells.min(MAX_SHARDS);
+        if !(1..=most).contains(&self.shards) {
+            return Err(aeolian_core::ConfigError::new(
+                "--shards",
+                self.shards,
+                format!(
+                    "integer in [1, {most}]: at most one shard per cell of the grid ({} cells), \
+                     at most {MAX_SHARDS}",
+                    self.cells
+                ),
+            )
+            .into());
+        }
         aeolian_core::validate::count("--cpus-per-task", self.cpus_per_task, 1, MAX_CPUS_PER_TASK)?;
         if let Some(p) = &self.partition {
             sbatch_value(
@@ -226,27 +248,38 @@ exec {bin} table --config {cfg} --out {outq} --shard \"${{SLURM_ARRAY_TASK_ID}}/
             .collect()
     }
 
-    /// The text of `merge.sbatch`.
+    /// The text of `stores.txt`: the shards' cell stores, one a line, after
+    /// a comment line (`table merge --stores-from` skips `#` lines).
+    pub fn stores_list(&self) -> Result<String> {
+        let mut s = format!("# {GENERATED}: the cell stores of the shards, one a line\n");
+        for st in self.stores() {
+            writeln!(s, "{}", utf8("a cell store", &st)?).expect("String");
+        }
+        Ok(s)
+    }
+
+    /// The text of `merge.sbatch`: the merge reads the stores from
+    /// `stores.txt` (on its command line, tens of thousands of stores would
+    /// pass the kernel's limit on arguments).
     pub fn merge_script(&self) -> Result<String> {
         self.validate()?;
         let mut s = self.header("aeolian-table-merge", "merge.log");
         s.push_str("#SBATCH --cpus-per-task=1\n");
         write!(
             s,
-            "# {GENERATED}: merges the {n} shards' cell stores
+            "# {GENERATED}: merges the {n} shards' cell stores (listed in {list})
 # into the table (byte for byte the file of a one-machine build). Submitted
 # with --dependency=afterok on the array job.
 set -euo pipefail
-exec {bin} table merge --out {out}",
+exec {bin} table merge --out {out} --stores-from {listq}
+",
             n = self.shards,
+            list = self.stores_path().display(),
             bin = shell_quote(utf8("the aeolian binary", &self.aeolian)?),
             out = shell_quote(utf8("--out", &self.out)?),
+            listq = shell_quote(utf8("the store list", &self.stores_path())?),
         )
         .expect("String");
-        for st in self.stores() {
-            write!(s, " \\\n  {}", shell_quote(utf8("a cell store", &st)?)).expect("String");
-        }
-        s.push('\n');
         Ok(s)
     }
 
@@ -272,6 +305,11 @@ echo \"array job $array, merge job ${{merge%%;*}}\"
         self.dir.join(FILES[0])
     }
 
+    /// Path of the list of the shards' stores.
+    pub fn stores_path(&self) -> PathBuf {
+        self.dir.join(FILES[4])
+    }
+
     /// The text of `config.toml`: the resolved config, after a comment
     /// line that marks it as generated.
     fn config_text(&self) -> String {
@@ -285,11 +323,12 @@ echo \"array job $array, merge job ${{merge%%;*}}\"
     pub fn write(&self) -> Result<Written> {
         self.validate()?;
         check_job_dir(&self.dir)?;
-        let (config, shards, merge, submit) = (
+        let (config, shards, merge, submit, stores) = (
             self.config_text(),
             self.shards_script()?,
             self.merge_script()?,
             self.submit_script()?,
+            self.stores_list()?,
         );
         std::fs::create_dir_all(&self.dir).map_err(|error| SplashError::IoAt {
             path: self.dir.clone(),
@@ -300,12 +339,14 @@ echo \"array job $array, merge job ${{merge%%;*}}\"
             shards: self.dir.join(FILES[1]),
             merge: self.dir.join(FILES[2]),
             submit: self.dir.join(FILES[3]),
+            stores: self.stores_path(),
         };
         for (path, text) in [
             (&w.config, config.as_str()),
             (&w.shards, &shards),
             (&w.merge, &merge),
             (&w.submit, &submit),
+            (&w.stores, &stores),
         ] {
             aeolian_core::output::write_text_atomically(path, text).map_err(|error| {
                 SplashError::IoAt {
@@ -379,6 +420,7 @@ mod tests {
             aeolian: "/opt/aeolian/bin/aeolian".into(),
             config_toml: "seed = 7\n".into(),
             shards: 4,
+            cells: 8,
             out: "/scratch/it's/table.h5".into(),
             dir: "/scratch/job".into(),
             partition: Some("compute".into()),
@@ -424,15 +466,22 @@ mod tests {
     }
 
     #[test]
-    fn merge_script_lists_every_store() {
-        let s = job().merge_script().unwrap();
+    fn the_merge_reads_every_store_from_the_list() {
+        let list = job().stores_list().unwrap();
         for k in 0..4 {
             assert!(
-                s.contains(&format!("table.h5.shard-{k}-of-4.cells")),
-                "store {k} missing in\n{s}"
+                list.contains(&format!("table.h5.shard-{k}-of-4.cells\n")),
+                "store {k} missing in\n{list}"
             );
         }
-        assert!(!s.contains("--array"));
+        let s = job().merge_script().unwrap();
+        assert!(s.contains("--stores-from '/scratch/job/stores.txt'"), "{s}");
+        assert!(!s.contains("--array") && !s.contains("shard-0-of-4"), "{s}");
+        // a million shards: the script stays a few hundred bytes
+        let mut big = job();
+        big.cells = 2_000_000;
+        big.shards = 1_000_000;
+        assert!(big.merge_script().unwrap().len() < 1000);
         let sub = job().submit_script().unwrap();
         assert!(sub.contains("--dependency=afterok:\"$array\""), "{sub}");
     }
@@ -446,6 +495,10 @@ mod tests {
             assert!(e.contains(what), "{what}: {e}");
         };
         bad(|j| j.shards = 0, "--shards");
+        bad(
+            |j| j.shards = 9,
+            "at most one shard per cell of the grid (8 cells)",
+        );
         bad(|j| j.cpus_per_task = 0, "--cpus-per-task");
         bad(|j| j.cpus_per_task = 100_000, "[1, 1024]");
         // named as a flag with its range, not as "invalid splash data"
