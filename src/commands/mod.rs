@@ -64,6 +64,28 @@ pub fn dispatch(common: &Common, cmd: &Command) -> anyhow::Result<()> {
     }
 }
 
+/// Default bound on the impacts one DEM study may ask for (`--max-impacts`
+/// of seed-figures and splash-validation): 1e5, far above their default
+/// plans (about 640 and 350 impacts) and every documented run.
+pub const DEFAULT_MAX_IMPACTS: f64 = 1e5;
+
+/// Impacts at or above this are announced on stderr before they start.
+const ANNOUNCED_IMPACTS: f64 = 1e4;
+
+/// Refuse a study of `impacts` (its factors `how`) beyond `max`
+/// (`--max-impacts`, itself checked), naming both; announce a long one.
+pub fn check_total_impacts(impacts: f64, how: &str, max: f64) -> anyhow::Result<()> {
+    aeolian_core::validate::positive("--max-impacts", max)?;
+    aeolian_core::validate::total("--max-impacts", "impacts", how, impacts, max)?;
+    if impacts >= ANNOUNCED_IMPACTS {
+        eprintln!(
+            "about {} DEM impacts ({how}): a long run",
+            aeolian_core::validate::number(impacts)
+        );
+    }
+    Ok(())
+}
+
 /// Print `value` as pretty JSON on stdout.
 pub fn print_json(value: &serde_json::Value) {
     println!(

@@ -54,9 +54,17 @@ pub struct SeedFiguresArgs {
     #[arg(long, default_value_t = 0.01)]
     pub force_window: f64,
     /// A tiny run for tests: 1 angle, 1 speed, 2 Shields numbers, 1-2
-    /// impacts each, 1 bed, a short 2-point mobility sweep.
-    #[arg(long)]
+    /// impacts each, 1 bed, a short 2-point mobility sweep (so it takes
+    /// none of the grid and count options).
+    #[arg(long, conflicts_with_all = [
+        "angles", "speeds", "shields", "realizations", "pdf_realizations", "beds",
+        "trace_realizations",
+    ])]
     pub quick: bool,
+    /// Most impacts the options may ask for (the grid's, fig. 7's and fig.
+    /// 2's together); raise it for a longer study.
+    #[arg(long, default_value_t = super::DEFAULT_MAX_IMPACTS)]
+    pub max_impacts: f64,
 }
 
 impl SeedFiguresArgs {
@@ -197,6 +205,7 @@ fn go<const D: usize>(cfg: &Config, common: &Common, args: &SeedFiguresArgs) -> 
     }
     let plan = args.plan();
     plan.validate()?;
+    super::check_total_impacts(plan.impacts(), &plan.impacts_described(), args.max_impacts)?;
     let out = common.out_or(DEFAULT_OUT);
     let inputs = Inputs {
         physics: &cfg.physics,

@@ -43,6 +43,10 @@ pub struct SplashValidationArgs {
     /// Independently prepared beds.
     #[arg(long, default_value_t = 4)]
     pub beds: usize,
+    /// Most impacts the options may ask for ((angles + speeds) x
+    /// --impacts); raise it for a longer study.
+    #[arg(long, default_value_t = super::DEFAULT_MAX_IMPACTS)]
+    pub max_impacts: f64,
 }
 
 /// Angle of the speed sweep [deg].
@@ -60,7 +64,17 @@ fn check_args(a: &SplashValidationArgs) -> anyhow::Result<()> {
     }
     validate::count("--impacts", a.impacts, 1, MAX_IMPACTS)?;
     validate::count("--beds", a.beds, 1, a.impacts)?;
-    Ok(())
+    let conditions = a.angles.len() + a.speeds.len();
+    super::check_total_impacts(
+        (conditions * a.impacts) as f64,
+        &format!(
+            "({} angles + {} speeds) x --impacts {}",
+            a.angles.len(),
+            a.speeds.len(),
+            a.impacts
+        ),
+        a.max_impacts,
+    )
 }
 
 /// Mean and standard error of the mean.

@@ -74,7 +74,9 @@ pub fn shorten_message(message: &str) -> String {
         .map(|word| {
             let core = word.trim_matches(edge);
             let n = core.chars().count();
-            let numeric = core.chars().all(|c| c.is_ascii_digit() || "+-.eE".contains(c));
+            let numeric = core
+                .chars()
+                .all(|c| c.is_ascii_digit() || "+-.eE".contains(c));
             let short = match core.parse::<f64>() {
                 Ok(v) if numeric && n > MAX_NUMBER_CHARS => number(v),
                 _ if n > MAX_WORD_CHARS => shorten(core, MAX_WORD_CHARS / 2),
@@ -84,6 +86,28 @@ pub fn shorten_message(message: &str) -> String {
         })
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// The work a command's options ask for (`estimate` of `what`, e.g.
+/// `impacts`, from `how`, e.g. `8901 angles x 100000 impacts`) within
+/// `bound`, which the user raises with the option `raise`: the refusal
+/// names the estimate, its factors, the bound and the option.
+pub fn total(raise: &str, what: &str, how: &str, estimate: f64, bound: f64) -> Valid {
+    if estimate.is_finite() && estimate <= bound {
+        return Ok(());
+    }
+    Err(ConfigError::new(
+        raise,
+        format!(
+            "{} (the options ask for {} {what}: {how})",
+            number(bound),
+            number(estimate),
+        ),
+        format!(
+            "at least the work asked for: raise {raise} to run {} {what}",
+            number(estimate)
+        ),
+    ))
 }
 
 /// `v` finite and `> 0`.
@@ -213,7 +237,9 @@ mod tests {
             "stored 1e308, recomputed 2.5: bad"
         );
         let digits = "9".repeat(100_000);
-        let m = shorten_message(&format!("invalid type: string \"{digits}x\", expected usize"));
+        let m = shorten_message(&format!(
+            "invalid type: string \"{digits}x\", expected usize"
+        ));
         assert!(m.len() < 200 && m.contains("(100001 characters)"), "{m}");
         assert_eq!(shorten_message("a b  c"), "a b  c");
     }

@@ -320,6 +320,24 @@ impl Plan {
         }
         validate::positive("--trace-interval", self.trace_interval)?;
         validate::positive("--force-window", self.force_window)?;
+        // fig. 3 keeps every snapshot of its window (1e300 grew to 2.7 GB)
+        let snapshots = self.force_window / self.force_interval;
+        if snapshots > MAX_FORCE_SNAPSHOTS {
+            return Err(aeolian_core::ConfigError::new(
+                "--force-window",
+                format!(
+                    "{} ({} snapshots of --force-interval {})",
+                    validate::number(self.force_window),
+                    validate::number(snapshots),
+                    validate::number(self.force_interval)
+                ),
+                format!(
+                    "at most {MAX_FORCE_SNAPSHOTS} x --force-interval = {}",
+                    validate::number(MAX_FORCE_SNAPSHOTS * self.force_interval)
+                ),
+            )
+            .into());
+        }
         // at least one snapshot of fig. 3's contact forces in its window
         validate::left_open(
             "--force-interval",
@@ -329,7 +347,38 @@ impl Plan {
         )?;
         Ok(())
     }
+
+    /// The impacts this plan runs: the grid's, fig. 7's extra ones (at its
+    /// two Shields numbers, every speed), fig. 2's traced ones.
+    pub fn impacts(&self) -> f64 {
+        let g = &self.grid;
+        let grid = (g.angles.len() * g.speeds.len() * g.shields.len()) as f64;
+        grid * self.realizations as f64
+            + 2.0 * g.speeds.len() as f64 * self.pdf_realizations as f64
+            + (FIG2_PANELS.len() * self.trace_realizations) as f64
+    }
+
+    /// The factors of [`Self::impacts`], for messages.
+    pub fn impacts_described(&self) -> String {
+        let g = &self.grid;
+        format!(
+            "{} angles x {} speeds x {} Shields numbers x --realizations {}, + fig. 7's 2 x {} \
+             speeds x --pdf-realizations {}, + {} x --trace-realizations {}",
+            g.angles.len(),
+            g.speeds.len(),
+            g.shields.len(),
+            self.realizations,
+            g.speeds.len(),
+            self.pdf_realizations,
+            FIG2_PANELS.len(),
+            self.trace_realizations
+        )
+    }
 }
+
+/// Most snapshots of fig. 3's contact forces (`--force-window /
+/// --force-interval`; the default 0.01 / 1e-5 is 1000).
+pub const MAX_FORCE_SNAPSHOTS: f64 = 1e6;
 
 /// Largest `--speeds` \[V/u*\]: the paper's grid is 5-15; at tau* = 1 (the
 /// largest `--shields`) 1000 u* is about 1300 sqrt(gD), beyond the splash

@@ -51,12 +51,28 @@ impl Default for TableConfig {
     }
 }
 
+/// Most nodes of one axis of the table's grid: 100 times the research
+/// table's (9 speeds; 40 001 nodes were accepted, a build of years).
+pub const MAX_AXIS_NODES: usize = 1000;
+
 impl TableConfig {
     /// Validate every field; errors name the field (`table.<name>[i]`).
     pub fn validate(&self) -> Result<(), ConfigError> {
         validate::axis_left_open("table.speeds", &self.speeds, 0.0, MAX_SPEED)?;
         validate::axis_left_open("table.angles", &self.angles, 0.0, 90.0)?;
         validate::axis("table.shields", &self.shields, 0.0, MAX_SHIELDS)?;
+        for (name, axis) in [
+            ("table.speeds", &self.speeds),
+            ("table.angles", &self.angles),
+            ("table.shields", &self.shields),
+        ] {
+            validate::count(
+                &format!("{name} (its number of nodes)"),
+                axis.len(),
+                1,
+                MAX_AXIS_NODES,
+            )?;
+        }
         validate::count("table.realizations", self.realizations, 1, MAX_REALIZATIONS)?;
         validate::count("table.beds", self.beds, 1, self.realizations)?;
         Ok(())
