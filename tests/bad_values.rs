@@ -75,26 +75,14 @@ fn overlong_values_are_echoed_short_with_the_type_expected() {
     for set in [digits.as_str(), "steady.samples=18446744073709551615"] {
         let err = refused_quickly(
             s,
-            &[
-                "hop", "--u-star", "0.4", "--speed", "1", "--angle", "40", "--set", set,
-            ],
+            &hop_with(&["--set", set]),
             &["--set steady.samples=", "not a number TOML holds", "64-bit"],
         );
         assert!(!err.contains("string"), "{err}");
     }
     refused_quickly(
         s,
-        &[
-            "hop",
-            "--u-star",
-            "0.4",
-            "--speed",
-            "1",
-            "--angle",
-            "40",
-            "--set",
-            "steady.samples=abc",
-        ],
+        &hop_with(&["--set", "steady.samples=abc"]),
         &["steady.samples", "expected usize (a whole number >= 0)"],
     );
 }
@@ -102,19 +90,12 @@ fn overlong_values_are_echoed_short_with_the_type_expected() {
 #[test]
 fn a_table_velocity_of_1e308_is_named_in_a_few_digits() {
     let sandbox = tempfile::tempdir().unwrap();
-    let p = sandbox.path().join("table.h5");
-    std::fs::copy(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/data/splash_table.h5"),
-        &p,
-    )
-    .unwrap();
-    let f = hdf5::File::open_rw(&p).unwrap();
-    let ds = f.dataset("samples/ejecta_velocity").unwrap();
-    let mut v: Vec<f64> = ds.read_raw().unwrap();
-    v[0] = 1e308;
-    ds.write_raw(&v).unwrap();
-    drop(ds);
-    f.close().unwrap();
+    let p = tampered_table(sandbox.path(), |f| {
+        let ds = f.dataset("samples/ejecta_velocity").unwrap();
+        let mut v: Vec<f64> = ds.read_raw().unwrap();
+        v[0] = 1e308;
+        ds.write_raw(&v).unwrap();
+    });
     let set = format!("steady.table=\"{}\"", p.display());
     let err = refused_quickly(sandbox.path(), &["run", "--set", &set], &["table.h5"]);
     assert!(!err.contains("unable to lock"), "{err}");
@@ -131,7 +112,13 @@ fn a_hop_below_what_the_integrator_resolves_is_refused() {
         refused_quickly(
             sandbox.path(),
             &[
-                "hop", "--u-star", "0.4", "--speed", speed, "--angle", angle, "--json",
+                "hop",
+                "--u-star=0.4",
+                "--speed",
+                speed,
+                "--angle",
+                angle,
+                "--json",
             ],
             &["--speed x sin(--angle)", ">= 1e-6 m/s", "integrator"],
         );
@@ -140,7 +127,11 @@ fn a_hop_below_what_the_integrator_resolves_is_refused() {
         &run_in(
             sandbox.path(),
             &[
-                "hop", "--u-star", "0.4", "--speed", "1e-5", "--angle", "40", "--json",
+                "hop",
+                "--u-star=0.4",
+                "--speed=1e-5",
+                "--angle=40",
+                "--json",
             ],
         ),
         "a slow hop above the bound",
@@ -152,26 +143,19 @@ fn a_large_allocation_under_ulimit_v_is_refused_not_aborted() {
     // finding 10: the guard read only MemAvailable; a table declaring 6e8
     // ejecta (9.6 GB) under `ulimit -v 8000000` aborted with rc 134
     let sandbox = tempfile::tempdir().unwrap();
-    let p = sandbox.path().join("table.h5");
-    std::fs::copy(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/data/splash_table.h5"),
-        &p,
-    )
-    .unwrap();
-    let f = hdf5::File::open_rw(&p).unwrap();
-    let g = f.group("samples").unwrap();
-    g.unlink("ejecta_velocity").unwrap();
-    g.new_dataset::<f64>()
-        .shape([600_000_000usize, 2])
-        .create("ejecta_velocity")
-        .unwrap();
-    // the offsets agree: the last impact holds the 6e8 ejecta
-    let offsets = g.dataset("ejecta_offsets").unwrap();
-    let mut o: Vec<u64> = offsets.read_raw().unwrap();
-    *o.last_mut().unwrap() = 600_000_000;
-    offsets.write_raw(&o).unwrap();
-    drop((offsets, g));
-    f.close().unwrap();
+    let p = tampered_table(sandbox.path(), |f| {
+        let g = f.group("samples").unwrap();
+        g.unlink("ejecta_velocity").unwrap();
+        g.new_dataset::<f64>()
+            .shape([600_000_000usize, 2])
+            .create("ejecta_velocity")
+            .unwrap();
+        // the offsets agree: the last impact holds the 6e8 ejecta
+        let offsets = g.dataset("ejecta_offsets").unwrap();
+        let mut o: Vec<u64> = offsets.read_raw().unwrap();
+        *o.last_mut().unwrap() = 600_000_000;
+        offsets.write_raw(&o).unwrap();
+    });
     let set = format!("steady.table=\"{}\"", p.display());
     let bin = aeolian().get_program().to_owned();
     let o = std::process::Command::new("sh")

@@ -103,17 +103,7 @@ fn an_output_in_a_directory_that_cannot_be_written_is_refused_first() {
             "--set",
             "steady.splash=\"synthetic\"",
         ],
-        &[
-            "hop",
-            "--u-star",
-            "0.4",
-            "--speed",
-            "1",
-            "--angle",
-            "40",
-            "--out",
-            "/proc/x.csv",
-        ],
+        &hop_with(&["--out", "/proc/x.csv"]),
     ] {
         let t = Instant::now();
         refused(

@@ -8,13 +8,7 @@
 
 mod common;
 
-use std::path::Path;
-
 use common::*;
-
-fn shipped_table() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/data/splash_table.h5"))
-}
 
 #[test]
 fn table_fit_rewrites_its_table_only_in_place() {
@@ -143,13 +137,7 @@ fn an_output_that_is_the_config_is_refused() {
     let s = sandbox.path();
     std::fs::write(s.join("c.toml"), "seed = 3\n").unwrap();
     let before = snapshot(s);
-    let o = run_in(
-        s,
-        &[
-            "hop", "--config", "c.toml", "--u-star", "0.4", "--speed", "1", "--angle", "40",
-            "--out", "./c.toml",
-        ],
-    );
+    let o = run_in(s, &hop_with(&["--config", "c.toml", "--out", "./c.toml"]));
     refused(
         &o,
         "--out = --config",

@@ -10,8 +10,6 @@ use std::path::Path;
 
 use common::*;
 
-const HOP: [&str; 7] = ["hop", "--u-star", "0.4", "--speed", "1", "--angle", "40"];
-
 /// `hop --out PATH` (one short trajectory) in `cwd`.
 fn hop_out(cwd: &Path, out: &Path) -> std::process::Output {
     let out = out.to_str().unwrap();
@@ -174,12 +172,9 @@ fn a_refused_command_leaves_no_directory_behind() {
         ][..],
         &[
             "hop",
-            "--u-star",
-            "nan",
-            "--speed",
-            "1",
-            "--angle",
-            "40",
+            "--u-star=nan",
+            "--speed=1",
+            "--angle=40",
             "--out",
             "nd/sub/x.csv",
         ],

@@ -8,7 +8,8 @@
 //!   every other file of the sandbox keeps its bytes, and a link or FIFO
 //!   stays what it was even where it was named as an output.
 //!
-//! A bounded number of cases (`CASES`), each one short run of the binary.
+//! A bounded number of cases (`CASES`), each one short run of the binary
+//! (about 4 s in all on two cores).
 
 mod common;
 
@@ -20,7 +21,7 @@ use proptest::sample::select;
 
 /// Cases per run (each runs the binary once; all together well under a
 /// minute on two cores).
-const CASES: u32 = 96;
+const CASES: u32 = 128;
 
 /// Values for numeric flags and config keys: out of range, not finite, not
 /// numbers, overlong, and a few valid ones.
@@ -42,6 +43,10 @@ const VALUES: [&str; 16] = [
     "40",
     "2",
 ];
+
+/// Friction velocities of `run`: bad ones and one valid (not `40` or `2`
+/// of [`VALUES`]: valid too, but a steady state of seconds to minutes).
+const U_STARS: [&str; 6] = ["nan", "-1", "0", "1e308", "[]", "0.4"];
 
 /// Paths in the sandbox (relative to it) for outputs and inputs.
 const PATHS: [&str; 15] = [
@@ -73,11 +78,7 @@ fn sandbox() -> tempfile::TempDir {
     std::os::unix::fs::symlink(s.join("nowhere"), s.join("dangling.h5")).unwrap();
     mkfifo(&s.join("fifo"));
     std::fs::write(s.join("config.toml"), "# mine\nseed = 3\n").unwrap();
-    std::fs::copy(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/data/splash_table.h5"),
-        s.join("table.h5"),
-    )
-    .unwrap();
+    std::fs::copy(shipped_table(), s.join("table.h5")).unwrap();
     d
 }
 
@@ -135,7 +136,7 @@ fn cases() -> impl Strategy<Value = Case> {
             args.extend(FAST);
             case(&args, &[o])
         }),
-        (v(), p()).prop_map(|(s, o)| {
+        (select(&U_STARS[..]), p()).prop_map(|(s, o)| {
             let set = format!("steady.u_stars=[{s}]");
             let mut args = vec!["run", "--out", o, "--set", &set];
             args.extend(FAST);

@@ -48,6 +48,29 @@ pub fn start(cwd: &Path, args: &[&str], ready: &Path) -> Child {
     child
 }
 
+/// One short hop (add `--out`, `--set`, ...).
+pub const HOP: [&str; 7] = ["hop", "--u-star", "0.4", "--speed", "1", "--angle", "40"];
+
+/// `HOP` followed by `extra`.
+pub fn hop_with<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    [&HOP[..], extra].concat()
+}
+
+/// The shipped splash table.
+pub fn shipped_table() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/data/splash_table.h5"))
+}
+
+/// A copy of the shipped table at `dir/table.h5`, changed by `edit`.
+pub fn tampered_table(dir: &Path, edit: impl FnOnce(&hdf5::File)) -> PathBuf {
+    let p = dir.join("table.h5");
+    std::fs::copy(shipped_table(), &p).unwrap();
+    let f = hdf5::File::open_rw(&p).unwrap();
+    edit(&f);
+    f.close().unwrap();
+    p
+}
+
 /// A config of the repository, by file name (`table_test.toml`).
 pub fn config(name: &str) -> String {
     format!("{}/configs/{name}", env!("CARGO_MANIFEST_DIR"))
