@@ -402,3 +402,25 @@ fn shields_values_outside_the_table_axes_are_flagged() {
     let name = v["variants"][1]["name"].as_str().unwrap();
     assert!(name.contains("clamped"), "{name}");
 }
+
+/// Issue 23, finding 11: a sweep of more than 1000 friction velocities and
+/// more than 50 frozen Shields numbers are refused before any work, naming
+/// the key and the bound (30 001 points and 5001 values were accepted, the
+/// latter with a warning line each).
+#[test]
+fn sweeps_and_frozen_lists_are_bounded() {
+    let u: Vec<String> = (1..=1001)
+        .map(|i| format!("{}", 0.1 + 1e-4 * i as f64))
+        .collect();
+    let set = format!("steady.u_stars=[{}]", u.join(", "));
+    refused(
+        &["run", "--set", &set],
+        &["steady.u_stars (its number of points)", "1001", "1000"],
+    );
+    let frozen: Vec<String> = (0..51).map(|i| format!("{}", 1e-3 * i as f64)).collect();
+    let err = refused(
+        &["shields", "--frozen", &frozen.join(",")],
+        &["--frozen (its number of values)", "51", "50"],
+    );
+    assert!(!err.contains("warning"), "{err}");
+}

@@ -37,6 +37,10 @@ pub struct ShieldsArgs {
     pub allow_table_mismatch: bool,
 }
 
+/// Most `--frozen` values: each is a whole Q(u*) sweep (5001 were accepted,
+/// with a warning line each).
+const MAX_FROZEN: usize = 50;
+
 /// Points of the splash-versus-tau* curves.
 const SPLASH_POINTS: usize = 41;
 
@@ -46,6 +50,12 @@ impl ShieldsArgs {
     /// `table.angles`); errors name the flag, the value and the range.
     pub fn validate(&self) -> Result<(), aeolian_core::ConfigError> {
         use aeolian_core::validate;
+        validate::count(
+            "--frozen (its number of values)",
+            self.frozen.len(),
+            0,
+            MAX_FROZEN,
+        )?;
         for (i, &f) in self.frozen.iter().enumerate() {
             validate::closed(&format!("--frozen[{i}]"), f, 0.0, splash::MAX_SHIELDS)?;
         }

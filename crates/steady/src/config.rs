@@ -198,6 +198,11 @@ fn source_root() -> &'static Path {
         .expect("crates/steady sits two levels below the workspace root")
 }
 
+/// Most friction velocities of one sweep (`steady.u_stars`): 100 times the
+/// default sweep's ten (30 001 points were accepted, hours of work at about
+/// a second a point).
+pub const MAX_SWEEP_POINTS: usize = 1000;
+
 impl SteadyConfig {
     /// `table`, resolved ([`resolve_table`]).
     pub fn table_path(&self) -> PathBuf {
@@ -296,6 +301,12 @@ impl SteadyConfig {
             &self.u_stars,
             0.0,
             aeolian_core::physics::U_STAR_MAX,
+        )?;
+        validate::count(
+            "steady.u_stars (its number of points)",
+            self.u_stars.len(),
+            1,
+            MAX_SWEEP_POINTS,
         )?;
         validate::count("steady.splash_replicas", self.splash_replicas, 0, 1000)?;
         validate::count("steady.table_impacts", self.table_impacts, 0, 1_000_000)?;
