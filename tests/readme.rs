@@ -59,10 +59,18 @@ fn results_block(v: &serde_json::Value) -> String {
 
 /// The text between the markers, and the README around it.
 fn split(readme: &str) -> (&str, &str, &str) {
-    let b = readme.find(BEGIN).expect("README.md has the results' begin marker");
-    let e = readme.find(END).expect("README.md has the results' end marker");
+    let b = readme
+        .find(BEGIN)
+        .expect("README.md has the results' begin marker");
+    let e = readme
+        .find(END)
+        .expect("README.md has the results' end marker");
     let body = b + BEGIN.len();
-    (&readme[..body], readme[body..e].trim_matches('\n'), &readme[e..])
+    (
+        &readme[..body],
+        readme[body..e].trim_matches('\n'),
+        &readme[e..],
+    )
 }
 
 fn default_run(out: &Path) -> serde_json::Value {
@@ -98,7 +106,11 @@ fn the_readme_results_are_those_of_the_default_run() {
         want.trim_matches('\n'),
         "README.md's results are stale: rerun with UPDATE_README=1"
     );
-    assert!(repo().join("docs/figures/readme/transport_rate.svg").is_file());
+    assert!(
+        repo()
+            .join("docs/figures/readme/transport_rate.svg")
+            .is_file()
+    );
 }
 
 /// The formatting by hand: an undefined value is `-`, no transport says so.
@@ -112,7 +124,16 @@ fn the_results_block_formats_by_hand() {
         "flux_efold_height": [null, 0.0132],
     });
     let b = results_block(&v);
-    assert!(b.starts_with("Impact threshold `u*_it` = 0.140 +- 0.002 m/s"), "{b}");
-    assert!(b.contains("| 0.10 | 0 (no sustained saltation) | - | - | - |"), "{b}");
-    assert!(b.contains("| 0.40 | 19.18 +- 1.09 | 1.20 | 18.5 | 1.3 |"), "{b}");
+    assert!(
+        b.starts_with("Impact threshold `u*_it` = 0.140 +- 0.002 m/s"),
+        "{b}"
+    );
+    assert!(
+        b.contains("| 0.10 | 0 (no sustained saltation) | - | - | - |"),
+        "{b}"
+    );
+    assert!(
+        b.contains("| 0.40 | 19.18 +- 1.09 | 1.20 | 18.5 | 1.3 |"),
+        "{b}"
+    );
 }

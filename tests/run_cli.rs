@@ -281,7 +281,10 @@ fn default_config_on_the_shipped_table_meets_the_physics_floors() {
 fn default_config_on_the_shipped_table_meets_the_saltation_floors() {
     let v = run_default_on_the_shipped_table("steady.u_stars=[0.3, 0.4, 0.5, 0.6]");
     let th = v["impact_threshold"].as_f64().expect("a threshold");
-    assert!(th > 0.05 && th < v["fluid_threshold"].as_f64().unwrap(), "u*_it = {th}");
+    assert!(
+        th > 0.05 && th < v["fluid_threshold"].as_f64().unwrap(),
+        "u*_it = {th}"
+    );
     let col = |k: &str| -> Vec<f64> {
         v[k].as_array()
             .unwrap_or_else(|| panic!("no {k} in {v}"))
@@ -332,7 +335,12 @@ fn the_default_run_is_warning_free() {
     let clamped = v["splash_clamped_fraction"].as_array().unwrap();
     for (i, f) in clamped.iter().enumerate() {
         let f = f.as_f64().unwrap();
-        assert!(f < 0.01, "u* = {}: {:.2} % clamped", v["u_star"][i], 100.0 * f);
+        assert!(
+            f < 0.01,
+            "u* = {}: {:.2} % clamped",
+            v["u_star"][i],
+            100.0 * f
+        );
         assert_eq!(v["converged"][i], true, "u* = {}: {v}", v["u_star"][i]);
     }
 }

@@ -568,20 +568,7 @@ fn default_config_physics_floors_with_the_shipped_table() {
 #[test]
 #[ignore = "open finding: unattainable secant trials at u* = 0.5 on the default table (see doc)"]
 fn secant_steps_are_bounded_on_the_shipped_table() {
-    let (physics, tcfg, cfg) = (
-        Physics::default(),
-        TrajectoryConfig::default(),
-        SteadyConfig::default(),
-    );
-    let table = splash::SplashTable::read_hdf5(&cfg.table_path()).unwrap();
-    let p = Problem {
-        physics: &physics,
-        trajectory: &tcfg,
-        steady: &cfg,
-        splash: &table,
-        seed: 1,
-    };
-    secant_steps_are_bounded(&p);
+    with_table(&SteadyConfig::default().table, secant_steps_are_bounded);
 }
 
 /// The secant for the bed stress fraction takes bounded steps (issue 9): at
